@@ -1,0 +1,15 @@
+# hfdib_engine: case parameters, block topology over OpenVDB, I/O, logging. Knows no physics.
+add_library(hfdib_engine
+  Parameters.cc
+  Topology.cc
+  Log.cc
+  RunControl.cc
+  Output.cc
+  VdbOutput.cc
+  XdmfOutput.cc
+)
+target_include_directories(hfdib_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+target_link_libraries(hfdib_engine
+  PUBLIC TBB::tbb fmt::fmt spdlog::spdlog
+  PRIVATE OpenVDB::openvdb tomlplusplus::tomlplusplus hdf5::hdf5)
+configure_file(Version.h.in ${PROJECT_BINARY_DIR}/engine/Version.h @ONLY)

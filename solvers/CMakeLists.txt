@@ -1,0 +1,13 @@
+# hfdib_solvers: the physics (fluid now; IB coupling, DEM, colloids later) and the run driver.
+add_library(hfdib_solvers
+  fluid/PoissonMultigrid.cc
+  fluid/MacGrid.cc
+  fluid/FluidSolver.cc
+  fluid/FluidParameters.cc
+  Simulation.cc
+)
+target_include_directories(hfdib_solvers PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(hfdib_solvers PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(hfdib_solvers
+  PUBLIC hfdib_engine hfdib_geometry
+  PRIVATE Eigen3::Eigen ${CHOLMOD_LIBRARY})

@@ -1,0 +1,200 @@
+#include "solvers/Simulation.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+#include "engine/Errors.h"
+#include "engine/Log.h"
+#include "engine/Output.h"
+#include "engine/RunControl.h"
+#include "engine/Version.h"
+#include "solvers/fluid/FluidSolver.h"
+#include "solvers/fluid/ParallelOps.h"
+
+namespace hfdib {
+namespace fs = std::filesystem;
+
+ParameterSet makeParameterSet() {
+  ParameterSet p;
+  declareFluidParameters(p);
+  declareRunParameters(p);
+  return p;
+}
+
+namespace {
+
+double referenceSpeed(const FluidCase& c, const FluidSolver& s) {
+  double u = c.initial == "rest" ? 0.0 : c.initialVelocity;
+  for (const auto& f : c.faces)
+    for (double v : f.velocity) u = std::max(u, std::abs(v));
+  const Vec3d m = s.mac().maxVelocity(s.velocity());
+  u = std::max({u, m[0], m[1], m[2]});
+  return u > 0 ? u : 1.0;
+}
+
+class SnapshotWriter {
+ public:
+  SnapshotWriter(const std::string& dir, const OutputControl& oc) : dir_(dir), oc_(oc) {}
+  std::string write(const FluidSolver& s) {
+    const std::string base = fmt::format("{}/fields_{:05d}", dir_, index_++);
+    const BlockTopology& t = s.topology();
+    std::vector<double> pressure(s.pressureKinematic());
+    for (auto& v : pressure) v *= s.fluidCase().density;
+    std::array<std::vector<double>, 3> cc;
+    for (int a = 0; a < 3; ++a) cc[a] = s.cellCentredVelocity(a);
+    std::vector<double> speed(t.cellCount()), fog(t.cellCount());
+    double vmax = 0;
+    for (size_t c = 0; c < speed.size(); ++c) {
+      speed[c] = std::sqrt(cc[0][c] * cc[0][c] + cc[1][c] * cc[1][c] + cc[2][c] * cc[2][c]);
+      vmax = std::max(vmax, speed[c]);
+    }
+    for (size_t c = 0; c < speed.size(); ++c) fog[c] = vmax > 0 ? speed[c] / vmax : 0;
+    const auto& u = s.velocity();
+    if (oc_.vdb)
+      writeVdb(base + ".vdb", t, {{"pressure", &pressure}, {"speed", &speed}},
+               {{"velocity", {&u[0], &u[1], &u[2]}}}, &fog);
+    if (oc_.xdmf)
+      writeXdmf(base, t, s.time(), {{"pressure", &pressure}, {"speed", &speed}},
+                {{"velocity", {&cc[0], &cc[1], &cc[2]}}});
+    return base;
+  }
+
+ private:
+  std::string dir_;
+  OutputControl oc_;
+  int index_ = 0;
+};
+
+}  // namespace
+
+RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
+  const FluidCase fc = fluidCaseFromParameters(params);
+  const TimeControl tc = timeControlFromParameters(params);
+  const OutputControl oc = outputControlFromParameters(params);
+  if (tc.endTime <= 0 && tc.maxSteps == 0)
+    throw InputError("time.end = 0 and time.max_steps = 0: nothing to run");
+
+  logger().info("HFDIB-VDB {} | case {}", HFDIB_VERSION, options.caseSource);
+  FluidSolver solver(fc);
+  const BlockTopology& topo = solver.topology();
+  RunSummary summary;
+  summary.fluidCells = topo.fluidCount();
+  logger().info("grid {} x {} x {} cells, h = {:.4g} m, {} fluid cells in {} leaves, {} multigrid "
+                "levels, {:.1f} bytes per fluid cell",
+                fc.cells[0], fc.cells[1], fc.cells[2], fc.voxelSize, topo.fluidCount(),
+                topo.leafCount(), solver.pressureSolver().levelCount(),
+                double(solver.memoryBytes()) / double(topo.fluidCount()));
+  if (options.dryRun) {
+    logger().info("dry run: case is valid; first time step would be {:.4g} s",
+                  tc.dtFixed > 0 ? tc.dtFixed : solver.stableTimeStep(tc.cfl, tc.diffusionMax));
+    return summary;
+  }
+
+  const std::string& dir = options.outputDir;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(fmt::format("cannot create output folder '{}': {}", dir, ec.message()));
+  writeFileAtomic(dir + "/case.resolved.toml",
+                  fmt::format("# resolved case of {} (HFDIB-VDB {})\n{}", options.caseSource,
+                              HFDIB_VERSION, params.toToml(false)));
+  writeFileAtomic(dir + "/version.txt", std::string(HFDIB_VERSION) + "\n");
+  attachLogFile(dir + "/run.log");
+  logger().info("output folder {}", dir);
+
+  std::vector<std::string> cols = {"step", "time", "dt", "cfl", "kinetic_energy",
+                                   "max_divergence", "divergence_h_over_U", "pressure_iterations",
+                                   "pressure_residual", "viscous_iterations"};
+  std::vector<int> wallFaces;
+  for (int f = 0; f < 6; ++f) {
+    if (fc.faces[f].type != BoundaryType::Wall) continue;
+    wallFaces.push_back(f);
+    for (int a = 0; a < 3; ++a)
+      if (a != f / 2) cols.push_back(fmt::format("tau_{}_{}", kFaceNames[f], "xyz"[a]));
+  }
+  CsvSeries series(dir + "/series.csv", cols);
+  SnapshotWriter snapshots(dir, oc);
+  ProgressReporter progress(tc.endTime);
+
+  std::optional<FaceField> previous;
+  if (tc.steadyTolerance > 0) previous = solver.velocity();
+  double nextSnapshot = oc.fieldsInterval > 0 ? oc.fieldsInterval : 1e300;
+  std::string lastGood = "none";
+  const double h = fc.voxelSize;
+  bool steady = false;
+  while (true) {
+    if (tc.maxSteps > 0 && solver.stepCount() >= tc.maxSteps) break;
+    const double remaining = tc.endTime - solver.time();
+    if (remaining <= 1e-12 * std::max(1.0, tc.endTime)) break;
+    double dt = tc.dtFixed > 0 ? tc.dtFixed : solver.stableTimeStep(tc.cfl, tc.diffusionMax);
+    dt = std::min({dt, tc.dtMax, remaining});
+    if (!std::isfinite(dt)) dt = std::min(tc.dtMax, remaining);
+    const double cfl = solver.cflNumber(dt);
+    const StepStats& st = [&]() -> const StepStats& {
+      try {
+        return solver.step(dt);
+      } catch (const SimulationError& e) {
+        throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "
+                                          "Reduce time.cfl or time.dt_fixed.",
+                                          e.what(), solver.time(), lastGood));
+      }
+    }();
+    std::string badField;
+    if (!solver.finite(&badField))
+      throw SimulationError(fmt::format(
+          "step {} (t = {:.6g} s): field '{}' became NaN/Inf; stopping. Last good snapshot: {}. "
+          "Reduce time.cfl or time.dt_fixed.",
+          solver.stepCount(), solver.time(), badField, lastGood));
+    const double U = referenceSpeed(fc, solver);
+    if (solver.stepCount() % oc.seriesEvery == 0) {
+      std::vector<double> row = {double(solver.stepCount()), solver.time(), dt, cfl,
+                                 solver.kineticEnergy(), st.maxDivergence,
+                                 st.maxDivergence * h / U, double(st.pressureIterations),
+                                 st.pressureResidual, double(st.momentumIterations)};
+      for (int f : wallFaces) {
+        const Vec3d tau = solver.wallShearStress(f);
+        for (int a = 0; a < 3; ++a)
+          if (a != f / 2) row.push_back(tau[a]);
+      }
+      series.append(row);
+    }
+    if (solver.stepCount() % oc.progressEvery == 0)
+      progress.report(solver.stepCount(), solver.time(), dt, cfl, st.maxDivergence * h / U,
+                      st.pressureIterations);
+    if (solver.time() >= nextSnapshot - 1e-12 * nextSnapshot) {
+      lastGood = snapshots.write(solver);
+      nextSnapshot += oc.fieldsInterval;
+    }
+    if (previous) {
+      double change = 0;
+      for (int a = 0; a < 3; ++a)
+        change = std::max(change, parallelMax(previous->at(a).size(), [&](size_t c) {
+                            return std::abs(solver.velocity()[a][c] - (*previous)[a][c]);
+                          }));
+      *previous = solver.velocity();
+      if (change / dt * h / (U * U) < tc.steadyTolerance) {
+        logger().info("steady state reached at step {} (t = {:.6g} s)", solver.stepCount(),
+                      solver.time());
+        steady = true;
+        break;
+      }
+    }
+  }
+  (void)steady;
+  lastGood = snapshots.write(solver);
+  summary.steps = solver.stepCount();
+  summary.time = solver.time();
+  summary.wallSeconds = progress.wallSeconds();
+  logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s ({:.3f} us per cell per step); "
+                "fields in {}",
+                summary.steps, summary.time, summary.wallSeconds,
+                summary.steps ? 1e6 * summary.wallSeconds / double(summary.steps) /
+                                    double(topo.fluidCount())
+                              : 0.0,
+                lastGood);
+  return summary;
+}
+
+}  // namespace hfdib

@@ -1,0 +1,75 @@
+#pragma once
+// Incompressible Navier-Stokes on a sparse MAC grid:
+//   du/dt + div(u u) - nu Laplacian(u) = -grad p + g,   div u = 0
+// Time stepping (Kim & Moin 1985 with incremental pressure correction, rotational form,
+// Timmermans et al. 1996): Adams-Bashforth 2 (variable step) for advection, Crank-Nicolson for
+// viscosity (implicit, so dt is set by advection), then a projection solved by MGPCG.
+// See docs/METHOD.md for the full algorithm.
+#include <memory>
+#include <vector>
+
+#include "solvers/fluid/FluidCase.h"
+#include "solvers/fluid/MacGrid.h"
+#include "solvers/fluid/PoissonMultigrid.h"
+
+namespace hfdib {
+
+struct StepStats {
+  int pressureIterations = 0;
+  double pressureResidual = 0;
+  int momentumIterations = 0;
+  double maxDivergence = 0;  ///< max |div u| after projection, 1/s
+};
+
+class FluidSolver {
+ public:
+  explicit FluidSolver(const FluidCase& fluidCase);
+
+  /// Advances the flow by dt seconds. Throws SimulationError if a linear solve fails.
+  const StepStats& step(double dt);
+
+  /// Largest stable/accurate step: advective CFL number cfl, viscous number nu dt / h^2 <= dMax.
+  double stableTimeStep(double cfl, double diffusionMax) const;
+  /// CFL number of a step dt: dt (|u|max + |v|max + |w|max) / h.
+  double cflNumber(double dt) const;
+
+  /// Sets the velocity on unknown faces from a function of position (m) and component, then
+  /// computes the consistent initial pressure.
+  void setVelocity(const std::function<double(int, double, double, double)>& velocity);
+
+  double kineticEnergy() const;  ///< J (density * 1/2 sum u^2 dV)
+  double maxDivergence() const;  ///< 1/s
+  Vec3d wallShearStress(int face) const;  ///< Pa, mean tangential traction on a wall face
+  const StepStats& lastStep() const { return stats_; }
+  bool finite(std::string* field) const;
+
+  const FluidCase& fluidCase() const { return case_; }
+  const MacGrid& mac() const { return mac_; }
+  const BlockTopology& topology() const { return *topo_; }
+  const FaceField& velocity() const { return u_; }
+  const std::vector<double>& pressureKinematic() const { return p_; }
+  double time() const { return time_; }
+  long stepCount() const { return steps_; }
+  const PoissonMultigrid& pressureSolver() const { return *poisson_; }
+  size_t memoryBytes() const;
+
+  /// Velocity component a at cell centres (average of the two faces), for output.
+  std::vector<double> cellCentredVelocity(int a) const;
+
+ private:
+  void solveInitialPressure();
+  int solveViscous(double a, const FaceField& rhs, FaceField& delta);
+  static std::shared_ptr<BlockTopology> buildTopology(const FluidCase& c);
+
+  FluidCase case_;
+  std::shared_ptr<BlockTopology> topo_;
+  MacGrid mac_;
+  std::unique_ptr<PoissonMultigrid> poisson_;
+  FaceField u_, advPrev_, adv_, work_, rhs_, delta_;
+  std::vector<double> p_, phi_, div_, poissonRhs_;
+  double time_ = 0, dtPrev_ = 0;
+  long steps_ = 0;
+  StepStats stats_;
+};
+
+}  // namespace hfdib

@@ -1,0 +1,346 @@
+#include "solvers/fluid/MacGrid.h"
+
+#include <cmath>
+
+#include "solvers/fluid/ParallelOps.h"
+
+namespace hfdib {
+namespace {
+
+constexpr int kDirs[6][2] = {{0, -1}, {0, 1}, {1, -1}, {1, 1}, {2, -1}, {2, 1}};  // axis, side
+
+inline Coord3 shifted(Coord3 g, int axis, int side) {
+  g[axis] += side;
+  return g;
+}
+
+/// van Leer limiter psi(r) = (r + |r|) / (1 + |r|) (van Leer 1974).
+inline double vanLeer(double r) { return (r + std::abs(r)) / (1.0 + std::abs(r)); }
+
+/// Limited upwind-biased face value between uUp (upwind) and uDown, with uFar one cell further
+/// upwind: phi = uUp + psi(r)/2 (uDown - uUp), r = (uUp - uFar) / (uDown - uUp).
+inline double musclValue(double uFar, double uUp, double uDown) {
+  const double d = uDown - uUp;
+  if (std::abs(d) < 1e-300) return uUp;
+  return uUp + 0.5 * vanLeer((uUp - uFar) / d) * d;
+}
+
+}  // namespace
+
+MacGrid::MacGrid(std::shared_ptr<const BlockTopology> topo,
+                 const std::array<BoundaryFace, 6>& faces, bool vanLeer)
+    : topo_(std::move(topo)), faces_(faces), vanLeer_(vanLeer) {
+  const BlockTopology& t = *topo_;
+  const size_t n = t.cellCount();
+  const auto cells = t.cells();
+  for (int a = 0; a < 3; ++a) {
+    kind_[a].assign(n, kInactive);
+    lapDiag_[a].assign(n, 0);
+  }
+  // Face kinds.
+  for (int a = 0; a < 3; ++a) {
+    for (size_t c = 0; c < n; ++c) {
+      const Coord3 g = t.cellCoord(int64_t(c));
+      if (!t.isReal(g)) continue;
+      const Coord3 lo = shifted(g, a, -1);
+      const bool fluidLo = t.isFluid(t.cellIndex(lo[0], lo[1], lo[2]));
+      const bool fluidHi = t.isFluid(int64_t(c));
+      if (fluidLo && fluidHi) {
+        kind_[a][c] = kUnknown;
+        continue;
+      }
+      if (!fluidLo && !fluidHi) continue;
+      int boxFace = -1;
+      if (fluidHi && !t.insideBox(lo[0], lo[1], lo[2])) boxFace = 2 * a;
+      if (fluidLo && !t.insideBox(g[0], g[1], g[2])) boxFace = 2 * a + 1;
+      if (boxFace >= 0 && faces_[boxFace].type == BoundaryType::Outlet) {
+        kind_[a][c] = kOutlet;
+        const Coord3 in = fluidHi ? shifted(g, a, 1) : shifted(g, a, -1);
+        outletSrc_[a].push_back({int64_t(c), t.cellIndex(in[0], in[1], in[2])});
+        continue;
+      }
+      kind_[a][c] = kFixed;
+      const double value = boxFace >= 0 ? faces_[boxFace].velocity[a] : 0.0;
+      fixedValue_[a].push_back({int64_t(c), value});
+    }
+  }
+  // Laplacian diagonal and wall terms at unknown faces.
+  for (int a = 0; a < 3; ++a) {
+    for (size_t c = 0; c < n; ++c) {
+      if (kind_[a][c] != kUnknown) continue;
+      const Coord3 g = t.cellCoord(int64_t(c));
+      int diag = 0;
+      double wall = 0;
+      for (const auto& d : kDirs) {
+        const Coord3 q = shifted(g, d[0], d[1]);
+        const int64_t nb = t.cellIndex(q[0], q[1], q[2]);
+        if (nb >= 0 && kind_[a][nb] != kInactive) {
+          diag += 1;
+          continue;
+        }
+        if (!t.insideBox(q[0], q[1], q[2])) {
+          const BoundaryFace& f = faces_[2 * d[0] + (d[1] > 0)];
+          if (f.type == BoundaryType::Outlet) continue;  // ghost = u: no contribution
+          diag += 2;
+          wall += 2 * f.velocity[a];
+        } else {
+          diag += 2;  // solid: ghost = -u
+        }
+      }
+      lapDiag_[a][c] = uint8_t(diag);
+      if (wall != 0) lapWall_[a].push_back({int64_t(c), wall});
+    }
+  }
+  (void)cells;
+  t.halo(1);
+  t.halo(2);
+}
+
+FaceField MacGrid::makeFaceField() const {
+  FaceField f;
+  for (auto& c : f) c.assign(topo_->cellCount(), 0.0);
+  return f;
+}
+
+void MacGrid::applyFixedValues(FaceField& u) const {
+  for (int a = 0; a < 3; ++a)
+    for (const auto& [c, v] : fixedValue_[a]) u[a][c] = v;
+}
+
+void MacGrid::extrapolateOutlets(FaceField& u) const {
+  for (int a = 0; a < 3; ++a)
+    for (const auto& [c, src] : outletSrc_[a]) u[a][c] = src >= 0 ? u[a][src] : 0.0;
+}
+
+double MacGrid::ghost(int a, int b, int side, const Coord3& g, double u) const {
+  const Coord3 q = shifted(g, b, side);
+  if (topo_->insideBox(q[0], q[1], q[2])) return -u;  // internal solid at rest
+  const BoundaryFace& f = faces_[2 * b + (side > 0)];
+  if (f.type == BoundaryType::Outlet) return u;
+  return 2 * f.velocity[a] - u;
+}
+
+void MacGrid::laplacian(const FaceField& u, FaceField& out, bool withWalls) const {
+  const BlockTopology& t = *topo_;
+  const HaloTable& h = t.halo(1);
+  const int s = h.side, s2 = s * s;
+  for (int a = 0; a < 3; ++a) {
+    const auto& diag = lapDiag_[a];
+    const auto& kind = kind_[a];
+    forEachLeaf(t.leafCount(), [&](size_t leaf) {
+      thread_local std::vector<double> pad;
+      pad.resize(size_t(s) * s2);
+      gatherPadded(h, leaf, u[a].data(), pad.data());
+      for (int x = 0; x < kLeafDim; ++x)
+        for (int y = 0; y < kLeafDim; ++y) {
+          const int base = ((x + 1) * s + (y + 1)) * s + 1;
+          const size_t c0 = leaf * kLeafCells + leafOffset(x, y, 0);
+          for (int z = 0; z < kLeafDim; ++z) {
+            const size_t c = c0 + z;
+            if (kind[c] != kUnknown) {
+              out[a][c] = 0;
+              continue;
+            }
+            const int p = base + z;
+            out[a][c] = pad[p - 1] + pad[p + 1] + pad[p - s] + pad[p + s] + pad[p - s2] +
+                        pad[p + s2] - double(diag[c]) * pad[p];
+          }
+        }
+    });
+    if (withWalls)
+      for (const auto& [c, w] : lapWall_[a]) out[a][c] += w;
+  }
+}
+
+void MacGrid::advection(const FaceField& u, FaceField& out) const {
+  const BlockTopology& t = *topo_;
+  const HaloTable& h = t.halo(2);
+  const int s = h.side;
+  const int R = h.radius;
+  const int stride[3] = {s * s, s, 1};
+  const double invH = 1.0 / t.voxelSize();
+  forEachLeaf(t.leafCount(), [&](size_t leaf) {
+    thread_local std::array<std::vector<double>, 3> pu;
+    thread_local std::array<std::vector<uint8_t>, 3> pk;
+    for (int a = 0; a < 3; ++a) {
+      pu[a].resize(size_t(s) * s * s);
+      pk[a].resize(size_t(s) * s * s);
+      gatherPadded(h, leaf, u[a].data(), pu[a].data());
+      gatherPadded(h, leaf, kind_[a].data(), pk[a].data());
+    }
+    const Coord3& o = t.leafOrigin(leaf);
+    // Flux of u_a through the (b) face of its control volume between faces p0 and p0 + e_b.
+    auto flux = [&](int a, int b, int p0, const Coord3& g0) {
+      const int p1 = p0 + stride[b];
+      const double* ua = pu[a].data();
+      const uint8_t* ka = pk[a].data();
+      const double vel = a == b ? 0.5 * (ua[p0] + ua[p1])
+                                : 0.5 * (pu[b][p1] + pu[b][p1 - stride[a]]);
+      double phi;
+      if (ka[p0] == kInactive && ka[p1] == kInactive) return 0.0;
+      if (ka[p1] == kInactive) {
+        phi = 0.5 * (ua[p0] + ghost(a, b, +1, g0, ua[p0]));
+      } else if (ka[p0] == kInactive) {
+        phi = 0.5 * (ua[p1] + ghost(a, b, -1, shifted(g0, b, 1), ua[p1]));
+      } else if (vanLeer_) {
+        if (vel >= 0) {
+          const int pf = p0 - stride[b];
+          phi = ka[pf] != kInactive ? musclValue(ua[pf], ua[p0], ua[p1]) : 0.5 * (ua[p0] + ua[p1]);
+        } else {
+          const int pf = p1 + stride[b];
+          phi = ka[pf] != kInactive ? musclValue(ua[pf], ua[p1], ua[p0]) : 0.5 * (ua[p0] + ua[p1]);
+        }
+      } else {
+        phi = 0.5 * (ua[p0] + ua[p1]);
+      }
+      return vel * phi;
+    };
+    for (int x = 0; x < kLeafDim; ++x)
+      for (int y = 0; y < kLeafDim; ++y)
+        for (int z = 0; z < kLeafDim; ++z) {
+          const size_t c = leaf * kLeafCells + leafOffset(x, y, z);
+          const int p = ((x + R) * s + (y + R)) * s + (z + R);
+          const Coord3 g{o[0] + x, o[1] + y, o[2] + z};
+          for (int a = 0; a < 3; ++a) {
+            if (kind_[a][c] != kUnknown) {
+              out[a][c] = 0;
+              continue;
+            }
+            double sum = 0;
+            for (int b = 0; b < 3; ++b)
+              sum += flux(a, b, p, g) - flux(a, b, p - stride[b], shifted(g, b, -1));
+            out[a][c] = sum * invH;
+          }
+        }
+  });
+}
+
+void MacGrid::divergence(const FaceField& u, std::vector<double>& div) const {
+  const BlockTopology& t = *topo_;
+  const HaloTable& h = t.halo(1);
+  const int s = h.side;
+  const int stride[3] = {s * s, s, 1};
+  const double invH = 1.0 / t.voxelSize();
+  forEachLeaf(t.leafCount(), [&](size_t leaf) {
+    thread_local std::array<std::vector<double>, 3> pu;
+    for (int a = 0; a < 3; ++a) {
+      pu[a].resize(size_t(s) * s * s);
+      gatherPadded(h, leaf, u[a].data(), pu[a].data());
+    }
+    for (int x = 0; x < kLeafDim; ++x)
+      for (int y = 0; y < kLeafDim; ++y)
+        for (int z = 0; z < kLeafDim; ++z) {
+          const size_t c = leaf * kLeafCells + leafOffset(x, y, z);
+          if (!t.isFluid(int64_t(c))) {
+            div[c] = 0;
+            continue;
+          }
+          const int p = ((x + 1) * s + (y + 1)) * s + (z + 1);
+          double d = 0;
+          for (int a = 0; a < 3; ++a) d += pu[a][p + stride[a]] - pu[a][p];
+          div[c] = d * invH;
+        }
+  });
+}
+
+void MacGrid::gradient(const std::vector<double>& phi, FaceField& out) const {
+  const BlockTopology& t = *topo_;
+  const HaloTable& h = t.halo(1);
+  const int s = h.side;
+  const int stride[3] = {s * s, s, 1};
+  const double invH = 1.0 / t.voxelSize();
+  forEachLeaf(t.leafCount(), [&](size_t leaf) {
+    thread_local std::vector<double> pad;
+    pad.resize(size_t(s) * s * s);
+    gatherPadded(h, leaf, phi.data(), pad.data());
+    for (int x = 0; x < kLeafDim; ++x)
+      for (int y = 0; y < kLeafDim; ++y)
+        for (int z = 0; z < kLeafDim; ++z) {
+          const size_t c = leaf * kLeafCells + leafOffset(x, y, z);
+          const int p = ((x + 1) * s + (y + 1)) * s + (z + 1);
+          for (int a = 0; a < 3; ++a) {
+            const uint8_t k = kind_[a][c];
+            double g = 0;
+            if (k == kUnknown) {
+              g = (pad[p] - pad[p - stride[a]]) * invH;
+            } else if (k == kOutlet) {
+              // p = 0 on the outlet face, half a cell from the fluid cell centre.
+              g = t.isFluid(int64_t(c)) ? 2 * pad[p] * invH : -2 * pad[p - stride[a]] * invH;
+            }
+            out[a][c] = g;
+          }
+        }
+  });
+}
+
+void MacGrid::subtractGradient(const std::vector<double>& phi, double scale, FaceField& u) const {
+  FaceField g = makeFaceField();
+  gradient(phi, g);
+  for (int a = 0; a < 3; ++a)
+    forEachIndex(u[a].size(), [&](size_t c) {
+      const uint8_t k = kind_[a][c];
+      if (k == kUnknown || k == kOutlet) u[a][c] -= scale * g[a][c];
+    });
+}
+
+Vec3d MacGrid::wallShearStress(const FaceField& u, int face, double viscosity) const {
+  Vec3d tau{0, 0, 0};
+  const BoundaryFace& bf = faces_[face];
+  if (bf.type != BoundaryType::Wall) return tau;
+  const BlockTopology& t = *topo_;
+  const int b = face / 2;
+  const int side = (face % 2) ? 1 : -1;
+  const int layer = side > 0 ? t.cells()[b] - 1 : 0;
+  const double hh = t.voxelSize();
+  double wallCells = 0;
+  for (size_t c = 0; c < t.cellCount(); ++c) {
+    if (!t.isFluid(int64_t(c))) continue;
+    const Coord3 g = t.cellCoord(int64_t(c));
+    if (g[b] != layer) continue;
+    wallCells += 1;
+    for (int a = 0; a < 3; ++a) {
+      if (a == b) continue;
+      // Both faces of comp a bounding this cell; faces shared with a neighbour count half.
+      for (int up = 0; up < 2; ++up) {
+        const Coord3 fg = shifted(g, a, up);
+        const int64_t f = t.cellIndex(fg[0], fg[1], fg[2]);
+        if (f < 0 || kind_[a][f] == kInactive) continue;
+        const double weight = 0.5;
+        const double u1 = u[a][f];
+        const Coord3 g2 = shifted(fg, b, -side);
+        const int64_t f2 = t.cellIndex(g2[0], g2[1], g2[2]);
+        const double uw = bf.velocity[a];
+        double dudn;
+        if (f2 >= 0 && kind_[a][f2] != kInactive)
+          dudn = (9 * u1 - u[a][f2] - 8 * uw) / (3 * hh);  // exact for quadratic profiles
+        else
+          dudn = (u1 - uw) / (0.5 * hh);
+        tau[a] += weight * viscosity * dudn;
+      }
+    }
+  }
+  if (wallCells > 0)
+    for (auto& v : tau) v /= wallCells;
+  return tau;
+}
+
+Vec3d MacGrid::maxVelocity(const FaceField& u) const {
+  Vec3d m{0, 0, 0};
+  for (int a = 0; a < 3; ++a) {
+    m[a] = parallelMax(u[a].size(), [&](size_t c) { return std::abs(u[a][c]); });
+    for (const auto& f : faces_)
+      if (f.type == BoundaryType::Wall || f.type == BoundaryType::Inlet)
+        m[a] = std::max(m[a], std::abs(f.velocity[a]));
+  }
+  return m;
+}
+
+size_t MacGrid::memoryBytes() const {
+  size_t b = 0;
+  for (int a = 0; a < 3; ++a)
+    b += kind_[a].size() + lapDiag_[a].size() +
+         (lapWall_[a].size() + fixedValue_[a].size() + outletSrc_[a].size()) * 16;
+  return b;
+}
+
+}  // namespace hfdib

@@ -1,0 +1,406 @@
+#include "solvers/fluid/PoissonMultigrid.h"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Sparse>
+
+#include <cmath>
+
+#include "engine/Errors.h"
+#include "solvers/fluid/ParallelOps.h"
+
+namespace hfdib {
+namespace {
+
+constexpr double kJacobiWeight = 6.0 / 7.0;  // optimal damping for the 7-point stencil
+constexpr int kSweeps = 2;
+constexpr int kProlongSide = 6;    // coarse cells per axis read by one fine leaf
+constexpr int kRestrictSide = 18;  // fine cells per axis read by one coarse leaf
+
+const Coord3 kDir[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+
+}  // namespace
+
+struct PoissonMultigrid::Level {
+  std::shared_ptr<const BlockTopology> topo;
+  std::vector<float> diag;          // 0 for non-fluid cells
+  std::vector<double> x, b, r, tmp;
+  std::vector<int32_t> prolongSrc;  // per leaf of this level: 6^3 cells of the next coarser level
+  std::vector<int32_t> restrictSrc; // per leaf of this level: 18^3 cells of the next finer level
+  std::vector<float> prolongScale;  // 1 / (sum of trilinear weights of valid coarse cells)
+};
+
+struct PoissonMultigrid::CoarseSolver {
+  std::vector<int64_t> cellOfUnknown;
+  std::vector<int64_t> unknownOfCell;
+  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>> chol;
+};
+
+PoissonMultigrid::~PoissonMultigrid() = default;
+
+const BlockTopology& PoissonMultigrid::level(int l) const { return *levels_[l]->topo; }
+
+PoissonMultigrid::PoissonMultigrid(std::shared_ptr<const BlockTopology> fine,
+                                   const std::array<bool, 6>& openFaces, int maxCoarseCells)
+    : open_(openFaces) {
+  singular_ = true;
+  for (bool o : openFaces) singular_ = singular_ && !o;
+
+  std::shared_ptr<const BlockTopology> topo = fine;
+  while (true) {
+    auto level = std::make_unique<Level>();
+    level->topo = topo;
+    const size_t n = topo->cellCount();
+    level->diag.assign(n, 0.f);
+    level->x.assign(n, 0.0);
+    level->b.assign(n, 0.0);
+    level->r.assign(n, 0.0);
+    level->tmp.assign(n, 0.0);
+    forEachIndex(n, [&](size_t c) {
+      if (!topo->isFluid(int64_t(c))) return;
+      const Coord3 p = topo->cellCoord(int64_t(c));
+      float d = 0;
+      for (int f = 0; f < 6; ++f) {
+        const int i = p[0] + kDir[f][0], j = p[1] + kDir[f][1], k = p[2] + kDir[f][2];
+        if (topo->isFluid(topo->cellIndex(i, j, k))) d += 1;
+        else if (!topo->insideBox(i, j, k) && open_[f]) d += 2;
+      }
+      level->diag[c] = d;
+    });
+    topo->halo(1);
+    levels_.push_back(std::move(level));
+
+    bool canCoarsen = topo->fluidCount() > size_t(maxCoarseCells);
+    bool allOne = true;
+    for (int a = 0; a < 3; ++a) {
+      if (topo->periodic()[a] && topo->cells()[a] % 2 != 0) canCoarsen = false;
+      if (topo->cells()[a] > 1) allOne = false;
+    }
+    if (!canCoarsen || allOne) break;
+    topo = topo->coarsened();
+  }
+
+  // Transfer tables between consecutive levels.
+  for (size_t l = 0; l + 1 < levels_.size(); ++l) {
+    const BlockTopology& f = *levels_[l]->topo;
+    const BlockTopology& c = *levels_[l + 1]->topo;
+    auto& pro = levels_[l]->prolongSrc;
+    constexpr int np = kProlongSide * kProlongSide * kProlongSide;
+    pro.resize(f.leafCount() * np);
+    forEachLeaf(f.leafCount(), [&](size_t leaf) {
+      const Coord3& o = f.leafOrigin(leaf);
+      int q = 0;
+      for (int x = 0; x < kProlongSide; ++x)
+        for (int y = 0; y < kProlongSide; ++y)
+          for (int z = 0; z < kProlongSide; ++z)
+            pro[leaf * np + q++] = int32_t(c.cellIndex(o[0] / 2 - 1 + x, o[1] / 2 - 1 + y,
+                                                        o[2] / 2 - 1 + z));
+    });
+    auto& res = levels_[l + 1]->restrictSrc;
+    constexpr int nr = kRestrictSide * kRestrictSide * kRestrictSide;
+    res.resize(c.leafCount() * nr);
+    forEachLeaf(c.leafCount(), [&](size_t leaf) {
+      const Coord3& o = c.leafOrigin(leaf);
+      int q = 0;
+      for (int x = 0; x < kRestrictSide; ++x)
+        for (int y = 0; y < kRestrictSide; ++y)
+          for (int z = 0; z < kRestrictSide; ++z)
+            res[leaf * nr + q++] = int32_t(f.cellIndex(2 * o[0] - 1 + x, 2 * o[1] - 1 + y,
+                                                       2 * o[2] - 1 + z));
+    });
+  }
+
+  // Trilinear weights that fall on non-fluid coarse cells (walls, solids) are dropped and the rest
+  // renormalised, so the coarse correction extends to a Neumann wall with zero gradient instead
+  // of decaying towards zero. Coarse cells beyond an open (p = 0) face keep their weight (value 0).
+  for (size_t l = 0; l + 1 < levels_.size(); ++l) {
+    const BlockTopology& f = *levels_[l]->topo;
+    const BlockTopology& c = *levels_[l + 1]->topo;
+    auto& scale = levels_[l]->prolongScale;
+    scale.assign(f.cellCount(), 0.f);
+    forEachIndex(f.cellCount(), [&](size_t cell) {
+      if (!f.isFluid(int64_t(cell))) return;
+      const Coord3 g = f.cellCoord(int64_t(cell));
+      double sum = 0;
+      for (int d = 0; d < 8; ++d) {
+        Coord3 q;
+        double w = 1;
+        for (int a = 0; a < 3; ++a) {
+          const bool nb = (d >> a) & 1;
+          const int parent = g[a] >> 1;
+          q[a] = nb ? ((g[a] & 1) ? parent + 1 : parent - 1) : parent;
+          w *= nb ? 0.25 : 0.75;
+        }
+        bool valid = c.isFluid(c.cellIndex(q[0], q[1], q[2]));
+        if (!valid && !c.insideBox(q[0], q[1], q[2]))
+          for (int a = 0; a < 3; ++a)
+            if (!c.periodic()[a] && (q[a] < 0 || q[a] >= c.cells()[a]))
+              valid = open_[2 * a + (q[a] >= 0)];
+        if (valid) sum += w;
+      }
+      scale[cell] = sum > 0 ? float(1.0 / sum) : 0.f;
+    });
+  }
+
+  // Direct factorisation of the coarsest level.
+  coarse_ = std::make_unique<CoarseSolver>();
+  const Level& L = *levels_.back();
+  const BlockTopology& t = *L.topo;
+  coarse_->unknownOfCell.assign(t.cellCount(), -1);
+  for (size_t c = 0; c < t.cellCount(); ++c) {
+    if (!t.isFluid(int64_t(c))) continue;
+    coarse_->unknownOfCell[c] = int64_t(coarse_->cellOfUnknown.size());
+    coarse_->cellOfUnknown.push_back(int64_t(c));
+  }
+  if (singular_ && !coarse_->cellOfUnknown.empty()) {
+    // Closed domain: pin the first fluid cell (x = 0 there), which removes the null space.
+    coarse_->unknownOfCell[coarse_->cellOfUnknown.front()] = -1;
+    coarse_->cellOfUnknown.erase(coarse_->cellOfUnknown.begin());
+    for (size_t u = 0; u < coarse_->cellOfUnknown.size(); ++u)
+      coarse_->unknownOfCell[coarse_->cellOfUnknown[u]] = int64_t(u);
+  }
+  const size_t nu = coarse_->cellOfUnknown.size();
+  if (nu > 0) {
+    std::vector<Eigen::Triplet<double>> trip;
+    for (size_t u = 0; u < nu; ++u) {
+      const int64_t c = coarse_->cellOfUnknown[u];
+      trip.emplace_back(int(u), int(u), double(L.diag[c]));
+      const Coord3 p = t.cellCoord(c);
+      for (int f = 0; f < 6; ++f) {
+        const int64_t nb = t.cellIndex(p[0] + kDir[f][0], p[1] + kDir[f][1], p[2] + kDir[f][2]);
+        if (!t.isFluid(nb)) continue;
+        const int64_t v = coarse_->unknownOfCell[nb];
+        if (v >= 0) trip.emplace_back(int(u), int(v), -1.0);
+      }
+    }
+    Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(nu), static_cast<Eigen::Index>(nu));
+    A.setFromTriplets(trip.begin(), trip.end());
+    coarse_->chol.compute(A);
+    if (coarse_->chol.info() != Eigen::Success)
+      throw SimulationError("pressure multigrid: CHOLMOD could not factor the coarsest level (" +
+                            std::to_string(nu) + " unknowns)");
+  }
+  r_.assign(fine->cellCount(), 0.0);
+  z_ = p_ = q_ = r_;
+}
+
+namespace {
+
+// (A x)_c for the cell at padded position p; diag == 0 marks non-fluid cells.
+inline double applyStencil(const double* pad, int p, int s, float diag) {
+  const int s2 = s * s;
+  return double(diag) * pad[p] -
+         (pad[p - 1] + pad[p + 1] + pad[p - s] + pad[p + s] + pad[p - s2] + pad[p + s2]);
+}
+
+template <typename Kernel>
+void forEachCellPadded(const BlockTopology& t, const std::vector<double>& x, Kernel&& kernel) {
+  const HaloTable& h = t.halo(1);
+  const int s = h.side;
+  forEachLeaf(t.leafCount(), [&](size_t leaf) {
+    thread_local std::vector<double> pad;
+    pad.resize(size_t(s) * s * s);
+    gatherPadded(h, leaf, x.data(), pad.data());
+    for (int i = 0; i < kLeafDim; ++i)
+      for (int j = 0; j < kLeafDim; ++j) {
+        const int base = ((i + 1) * s + (j + 1)) * s + 1;
+        const size_t idx0 = leaf * kLeafCells + leafOffset(i, j, 0);
+        for (int k = 0; k < kLeafDim; ++k) kernel(idx0 + k, pad.data(), base + k, s);
+      }
+  });
+}
+
+}  // namespace
+
+void PoissonMultigrid::apply(const std::vector<double>& x, std::vector<double>& y) const {
+  const Level& L = *levels_[0];
+  forEachCellPadded(*L.topo, x, [&](size_t c, const double* pad, int p, int s) {
+    y[c] = L.diag[c] > 0 ? applyStencil(pad, p, s, L.diag[c]) : 0.0;
+  });
+}
+
+void PoissonMultigrid::smooth(int l, int sweeps, bool zeroGuess) {
+  Level& L = *levels_[l];
+  int done = 0;
+  if (zeroGuess) {
+    forEachIndex(L.x.size(), [&](size_t c) {
+      L.x[c] = L.diag[c] > 0 ? kJacobiWeight * L.b[c] / L.diag[c] : 0.0;
+    });
+    done = 1;
+  }
+  for (; done < sweeps; ++done) {
+    forEachCellPadded(*L.topo, L.x, [&](size_t c, const double* pad, int p, int s) {
+      const float d = L.diag[c];
+      L.tmp[c] = d > 0 ? pad[p] + kJacobiWeight * (L.b[c] - applyStencil(pad, p, s, d)) / d : 0.0;
+    });
+    L.x.swap(L.tmp);
+  }
+}
+
+void PoissonMultigrid::residual(int l) {
+  Level& L = *levels_[l];
+  forEachCellPadded(*L.topo, L.x, [&](size_t c, const double* pad, int p, int s) {
+    const float d = L.diag[c];
+    L.r[c] = d > 0 ? L.b[c] - applyStencil(pad, p, s, d) : 0.0;
+  });
+}
+
+void PoissonMultigrid::restrictResidual(int l) {
+  // b_{l+1} = 4 * (1/8) P^T r_l; 1D weights of P^T over fine cells 2I-1..2I+2: 1/4, 3/4, 3/4, 1/4,
+  // each fine value scaled by its prolongation normalisation (exact transpose of prolongateAdd).
+  const Level& F = *levels_[l];
+  Level& C = *levels_[l + 1];
+  constexpr double w[4] = {0.25, 0.75, 0.75, 0.25};
+  constexpr int n = kRestrictSide * kRestrictSide * kRestrictSide;
+  forEachLeaf(C.topo->leafCount(), [&](size_t leaf) {
+    thread_local std::vector<double> pad(n);
+    const int32_t* src = C.restrictSrc.data() + leaf * n;
+    const auto& scale = F.prolongScale;
+    for (int q = 0; q < n; ++q) pad[q] = src[q] >= 0 ? F.r[src[q]] * double(scale[src[q]]) : 0.0;
+    for (int X = 0; X < kLeafDim; ++X)
+      for (int Y = 0; Y < kLeafDim; ++Y)
+        for (int Z = 0; Z < kLeafDim; ++Z) {
+          const size_t c = leaf * kLeafCells + leafOffset(X, Y, Z);
+          if (C.diag[c] <= 0) {
+            C.b[c] = 0;
+            continue;
+          }
+          double sum = 0;
+          for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) {
+              const double* row = &pad[((2 * X + a) * kRestrictSide + 2 * Y + b) * kRestrictSide +
+                                       2 * Z];
+              const double wab = w[a] * w[b];
+              sum += wab * (w[0] * row[0] + w[1] * row[1] + w[2] * row[2] + w[3] * row[3]);
+            }
+          C.b[c] = 0.5 * sum;
+        }
+  });
+}
+
+void PoissonMultigrid::prolongateAdd(int l) {
+  // x_l += P x_{l+1}: fine cell 2I gets 3/4 of coarse I and 1/4 of I-1; 2I+1: 3/4 I, 1/4 I+1.
+  Level& F = *levels_[l];
+  const Level& C = *levels_[l + 1];
+  constexpr int n = kProlongSide * kProlongSide * kProlongSide;
+  forEachLeaf(F.topo->leafCount(), [&](size_t leaf) {
+    thread_local std::vector<double> pad(n);
+    const int32_t* src = F.prolongSrc.data() + leaf * n;
+    for (int q = 0; q < n; ++q) pad[q] = src[q] >= 0 ? C.x[src[q]] : 0.0;
+    for (int x = 0; x < kLeafDim; ++x)
+      for (int y = 0; y < kLeafDim; ++y)
+        for (int z = 0; z < kLeafDim; ++z) {
+          const size_t c = leaf * kLeafCells + leafOffset(x, y, z);
+          if (F.diag[c] <= 0) continue;
+          // Region index of the parent is (x>>1)+1; the neighbour is -1 (even) or +1 (odd).
+          const int px = (x >> 1) + 1, py = (y >> 1) + 1, pz = (z >> 1) + 1;
+          const int ix[2] = {px, (x & 1) ? px + 1 : px - 1};
+          const int iy[2] = {py, (y & 1) ? py + 1 : py - 1};
+          const int iz[2] = {pz, (z & 1) ? pz + 1 : pz - 1};
+          constexpr double w[2] = {0.75, 0.25};
+          double sum = 0;
+          for (int a = 0; a < 2; ++a)
+            for (int b = 0; b < 2; ++b)
+              for (int d = 0; d < 2; ++d)
+                sum += w[a] * w[b] * w[d] *
+                       pad[(ix[a] * kProlongSide + iy[b]) * kProlongSide + iz[d]];
+          F.x[c] += sum * double(F.prolongScale[c]);
+        }
+  });
+}
+
+void PoissonMultigrid::vcycle(int l) {
+  Level& L = *levels_[l];
+  if (l == int(levels_.size()) - 1) {
+    const size_t nu = coarse_->cellOfUnknown.size();
+    std::fill(L.x.begin(), L.x.end(), 0.0);
+    if (nu == 0) return;
+    Eigen::VectorXd rhs(nu);
+    for (size_t u = 0; u < nu; ++u) rhs[u] = L.b[coarse_->cellOfUnknown[u]];
+    const Eigen::VectorXd sol = coarse_->chol.solve(rhs);
+    for (size_t u = 0; u < nu; ++u) L.x[coarse_->cellOfUnknown[u]] = sol[u];
+    return;
+  }
+  smooth(l, kSweeps, true);
+  residual(l);
+  restrictResidual(l);
+  vcycle(l + 1);
+  prolongateAdd(l);
+  smooth(l, kSweeps, false);
+}
+
+void PoissonMultigrid::removeMean(std::vector<double>& v) const {
+  const Level& L = *levels_[0];
+  const double sum = deterministicSum(v.size(), [&](size_t c) { return L.diag[c] > 0 ? v[c] : 0.0; });
+  const double mean = sum / double(L.topo->fluidCount());
+  forEachIndex(v.size(), [&](size_t c) {
+    if (L.diag[c] > 0) v[c] -= mean;
+  });
+}
+
+void PoissonMultigrid::precondition(const std::vector<double>& r, std::vector<double>& z) {
+  Level& L = *levels_[0];
+  L.b = r;
+  vcycle(0);
+  z = L.x;
+  if (singular_) removeMean(z);
+}
+
+PoissonSolveStats PoissonMultigrid::solve(const std::vector<double>& bIn, std::vector<double>& x,
+                                          double tolerance, int maxIterations) {
+  const Level& L = *levels_[0];
+  const size_t n = x.size();
+  std::vector<double> b = bIn;
+  forEachIndex(n, [&](size_t c) {
+    if (L.diag[c] <= 0) b[c] = 0, x[c] = 0;
+  });
+  if (singular_) removeMean(b);
+  PoissonSolveStats stats;
+  const double bNorm = std::sqrt(dot(b, b));
+  apply(x, q_);
+  forEachIndex(n, [&](size_t c) { r_[c] = b[c] - q_[c]; });
+  if (singular_) removeMean(r_);
+  double rNorm = std::sqrt(dot(r_, r_));
+  if (bNorm == 0 || rNorm <= tolerance * bNorm) {
+    stats.converged = true;
+    stats.relativeResidual = bNorm > 0 ? rNorm / bNorm : 0;
+    return stats;
+  }
+  precondition(r_, z_);
+  p_ = z_;
+  double rz = dot(r_, z_);
+  for (int it = 1; it <= maxIterations; ++it) {
+    apply(p_, q_);
+    const double alpha = rz / dot(p_, q_);
+    forEachIndex(n, [&](size_t c) {
+      x[c] += alpha * p_[c];
+      r_[c] -= alpha * q_[c];
+    });
+    rNorm = std::sqrt(dot(r_, r_));
+    stats.iterations = it;
+    stats.relativeResidual = rNorm / bNorm;
+    if (!std::isfinite(rNorm)) break;
+    if (rNorm <= tolerance * bNorm) {
+      stats.converged = true;
+      break;
+    }
+    precondition(r_, z_);
+    const double rzNew = dot(r_, z_);
+    const double beta = rzNew / rz;
+    rz = rzNew;
+    forEachIndex(n, [&](size_t c) { p_[c] = z_[c] + beta * p_[c]; });
+  }
+  if (singular_) removeMean(x);
+  return stats;
+}
+
+size_t PoissonMultigrid::memoryBytes() const {
+  size_t bytes = (r_.size() + z_.size() + p_.size() + q_.size()) * 8;
+  for (const auto& l : levels_) {
+    bytes += l->diag.size() * 4 + (l->x.size() + l->b.size() + l->r.size() + l->tmp.size()) * 8;
+    bytes += (l->prolongSrc.size() + l->restrictSrc.size()) * 4;
+    if (l.get() != levels_.front().get()) bytes += l->topo->memoryBytes();
+  }
+  return bytes;
+}
+
+}  // namespace hfdib
