@@ -1,1 +1,3 @@
-
+# Benchmarks: not tests; they print tables quoted in docs/BENCHMARKS.md.
+add_executable(bench_fluid_step fluid_step.cc)
+target_link_libraries(bench_fluid_step PRIVATE hfdib_solvers)

@@ -73,6 +73,21 @@ void BlockTopology::indexLeaves() {
         o[2] / kLeafDim;
     leafLookup_[key] = int32_t(l);
   }
+  faceNeighbours_.resize(leafOrigin_.size());
+  regular_.assign(leafOrigin_.size(), 1);
+  for (size_t l = 0; l < leafOrigin_.size(); ++l) {
+    const auto& o = leafOrigin_[l];
+    for (int f = 0; f < 6; ++f) {
+      Coord3 q = o;
+      q[f / 2] += (f % 2) ? kLeafDim : -1;
+      const int64_t c = cellIndex(q[0], q[1], q[2]);
+      faceNeighbours_[l][f] = c >= 0 ? int32_t(c / kLeafCells) : -1;
+    }
+    for (int a = 0; a < 3; ++a)
+      if (periodic_[a] && cells_[a] % kLeafDim != 0 &&
+          (o[a] == 0 || o[a] + kLeafDim >= cells_[a]))
+        regular_[l] = 0;
+  }
 }
 
 bool BlockTopology::insideBox(int i, int j, int k) const {

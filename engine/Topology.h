@@ -78,6 +78,12 @@ class BlockTopology {
     return true;
   }
 
+  /// Per leaf: the leaves across its 6 faces (x-, x+, y-, y+, z-, z+), -1 if none.
+  const std::vector<std::array<int32_t, 6>>& faceNeighbours() const { return faceNeighbours_; }
+  /// Whether a cell one step out of this leaf is the same-offset cell of the face neighbour
+  /// (false only next to a periodic wrap whose length is not a multiple of 8).
+  bool isRegularLeaf(size_t leaf) const { return regular_[leaf] != 0; }
+
   /// The halo gather table of radius R (1 or 2), built on first use.
   const HaloTable& halo(int radius) const;
 
@@ -99,6 +105,8 @@ class BlockTopology {
   size_t fluidCount_ = 0;
   std::array<int, 3> leafGridDim_{};
   std::vector<int32_t> leafLookup_;  // dense over the leaf grid of the box (+1 cell)
+  std::vector<std::array<int32_t, 6>> faceNeighbours_;
+  std::vector<uint8_t> regular_;
   mutable std::unique_ptr<HaloTable> halo1_, halo2_;
 };
 
@@ -121,6 +129,47 @@ inline void gatherPadded(const HaloTable& h, size_t leaf, const T* field, T* pad
   const size_t n = h.shellPos.size();
   const int32_t* tab = h.shellSrc.data() + leaf * n;
   for (size_t k = 0; k < n; ++k) padded[h.shellPos[k]] = tab[k] >= 0 ? field[tab[k]] : T(0);
+}
+
+/// Calls fn(cellIndex, centre, x-, x+, y-, y+, z-, z+) for every allocated cell with its six face
+/// neighbours' values (0 where there is no cell). Regular leaves read neighbours directly from
+/// the blocked array (no tree traversal, no table); leaves next to a short periodic wrap go
+/// through the halo table. Serial over the cells of one leaf: call it from a parallel leaf loop.
+template <typename T, typename Fn>
+inline void forEachCellInLeaf7(const BlockTopology& t, size_t leaf, const T* x, Fn&& fn) {
+  const size_t base = leaf * kLeafCells;
+  const T* v = x + base;
+  if (!t.isRegularLeaf(leaf)) {
+    const HaloTable& h = t.halo(1);
+    T pad[1000];
+    gatherPadded(h, leaf, x, pad);
+    for (int i = 0; i < kLeafDim; ++i)
+      for (int j = 0; j < kLeafDim; ++j)
+        for (int k = 0; k < kLeafDim; ++k) {
+          const int p = ((i + 1) * 10 + (j + 1)) * 10 + k + 1;
+          fn(base + leafOffset(i, j, k), pad[p], pad[p - 100], pad[p + 100], pad[p - 10],
+             pad[p + 10], pad[p - 1], pad[p + 1]);
+        }
+    return;
+  }
+  const auto& nb = t.faceNeighbours()[leaf];
+  const T* n[6];
+  for (int f = 0; f < 6; ++f) n[f] = nb[f] >= 0 ? x + size_t(nb[f]) * kLeafCells : nullptr;
+  auto at = [](const T* blk, int off) { return blk ? blk[off] : T(0); };
+  for (int i = 0; i < kLeafDim; ++i)
+    for (int j = 0; j < kLeafDim; ++j) {
+      const int row = leafOffset(i, j, 0);
+      for (int k = 0; k < kLeafDim; ++k) {
+        const int o = row + k;
+        const T xm = i > 0 ? v[o - 64] : at(n[0], o + 448);
+        const T xp = i < 7 ? v[o + 64] : at(n[1], o - 448);
+        const T ym = j > 0 ? v[o - 8] : at(n[2], o + 56);
+        const T yp = j < 7 ? v[o + 8] : at(n[3], o - 56);
+        const T zm = k > 0 ? v[o - 1] : at(n[4], o + 7);
+        const T zp = k < 7 ? v[o + 1] : at(n[5], o - 7);
+        fn(base + o, v[o], xm, xp, ym, yp, zm, zp);
+      }
+    }
 }
 
 }  // namespace hfdib

@@ -55,7 +55,7 @@ FluidCase fluidCaseFromParameters(const ParameterSet& p) {
   c.voxelSize = size[0] / double(n[0]);
   for (int a = 1; a < 3; ++a) {
     const double h = size[a] / double(n[a]);
-    if (std::abs(h - c.voxelSize) > 1e-9 * c.voxelSize)
+    if (std::abs(h - c.voxelSize) > 1e-6 * c.voxelSize)
       throw InputError(fmt::format(
           "domain.size / domain.cells must give cubic cells: {} / {} = {} m along x but {} / {} "
           "= {} m along {}",

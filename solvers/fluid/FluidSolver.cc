@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "engine/Errors.h"
@@ -10,6 +11,11 @@
 
 namespace hfdib {
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 double faceDot(const FaceField& x, const FaceField& y) {
   double s = 0;
@@ -43,7 +49,7 @@ FluidSolver::FluidSolver(const FluidCase& c)
     : case_(c), topo_(buildTopology(c)), mac_(topo_, c.faces, c.advection == "van_leer") {
   poisson_ = std::make_unique<PoissonMultigrid>(topo_, c.openFaces());
   u_ = mac_.makeFaceField();
-  advPrev_ = adv_ = work_ = rhs_ = delta_ = u_;
+  advPrev_ = adv_ = work_ = rhs_ = delta_ = cgDirection_ = cgProduct_ = u_;
   p_.assign(topo_->cellCount(), 0.0);
   phi_ = div_ = poissonRhs_ = p_;
   mac_.applyFixedValues(u_);
@@ -89,47 +95,52 @@ void FluidSolver::solveInitialPressure() {
 }
 
 int FluidSolver::solveViscous(double a, const FaceField& rhs, FaceField& x) {
-  // (I - a/h^2 * L_hom) x = rhs on unknown faces; Jacobi-preconditioned CG over all components.
+  // (I - a/h^2 * L_hom) x = rhs on unknown faces; Jacobi-preconditioned CG over all three
+  // components at once. Vector updates are fused with the reductions they feed.
   const double h = topo_->voxelSize();
   const double k = a / (h * h);
-  auto& r = rhs_;
-  auto& z = work_;
-  FaceField pdir = mac_.makeFaceField();
-  FaceField q = mac_.makeFaceField();
-  auto applyOp = [&](const FaceField& in, FaceField& out) {
-    mac_.laplacian(in, out, false);
-    for (int c = 0; c < 3; ++c)
-      forEachIndex(in[c].size(), [&](size_t i) {
-        out[c][i] = mac_.kind(c)[i] == kUnknown ? in[c][i] - k * out[c][i] : 0.0;
-      });
-  };
-  auto precond = [&](const FaceField& in, FaceField& out) {
-    for (int c = 0; c < 3; ++c) {
-      const auto& d = mac_.laplacianDiagonal(c);
-      forEachIndex(in[c].size(), [&](size_t i) { out[c][i] = in[c][i] / (1.0 + k * d[i]); });
-    }
-  };
+  FaceField& r = rhs_;  // overwritten: rhs is consumed
+  FaceField& z = work_;
+  FaceField& pdir = cgDirection_;
+  FaceField& q = cgProduct_;
   for (int c = 0; c < 3; ++c) std::fill(x[c].begin(), x[c].end(), 0.0);
   if (&r != &rhs) r = rhs;
   const double bNorm = std::sqrt(faceDot(r, r));
   if (bNorm == 0) return 0;
-  precond(r, z);
-  pdir = z;
-  double rz = faceDot(r, z);
-  for (int it = 1; it <= case_.momentumMaxIterations; ++it) {
-    applyOp(pdir, q);
-    const double alpha = rz / faceDot(pdir, q);
-    for (int c = 0; c < 3; ++c)
-      forEachIndex(x[c].size(), [&](size_t i) {
-        x[c][i] += alpha * pdir[c][i];
-        r[c][i] -= alpha * q[c][i];
+  auto precondDot = [&]() {  // z = D^-1 r, returns r . z
+    double rz = 0;
+    for (int c = 0; c < 3; ++c) {
+      const auto& d = mac_.laplacianDiagonal(c);
+      auto& zc = z[c];
+      const auto& rc = r[c];
+      rz += deterministicSum(rc.size(), [&](size_t i) {
+        zc[i] = rc[i] / (1.0 + k * d[i]);
+        return rc[i] * zc[i];
       });
-    const double rNorm = std::sqrt(faceDot(r, r));
+    }
+    return rz;
+  };
+  double rz = precondDot();
+  for (int c = 0; c < 3; ++c) pdir[c] = z[c];
+  for (int it = 1; it <= case_.momentumMaxIterations; ++it) {
+    mac_.helmholtz(pdir, k, q);
+    const double alpha = rz / faceDot(pdir, q);
+    double rr = 0;
+    for (int c = 0; c < 3; ++c) {
+      auto &xc = x[c], &rc = r[c];
+      const auto &pc = pdir[c], &qc = q[c];
+      rr += deterministicSum(xc.size(), [&](size_t i) {
+        xc[i] += alpha * pc[i];
+        rc[i] -= alpha * qc[i];
+        return rc[i] * rc[i];
+      });
+    }
+    const double rNorm = std::sqrt(rr);
     if (!std::isfinite(rNorm))
-      throw SimulationError(fmt::format("step {}: field 'velocity' became NaN/Inf in the viscous solve", steps_ + 1));
+      throw SimulationError(
+          fmt::format("step {}: field 'velocity' became NaN/Inf in the viscous solve", steps_ + 1));
     if (rNorm <= case_.momentumTolerance * bNorm) return it;
-    precond(r, z);
-    const double rzNew = faceDot(r, z);
+    const double rzNew = precondDot();
     const double beta = rzNew / rz;
     rz = rzNew;
     for (int c = 0; c < 3; ++c)
@@ -146,9 +157,12 @@ const StepStats& FluidSolver::step(double dt) {
   const double nu = case_.viscosity;
   const size_t n = topo_->cellCount();
   stats_ = StepStats{};
+  const auto tStart = Clock::now();
 
   // 1. Explicit terms: AB2 advection (AB1 on the first step), old pressure gradient, body force.
   mac_.advection(u_, adv_);
+  stats_.secondsAdvection = secondsSince(tStart);
+  const auto tViscous = Clock::now();
   double ab0 = 1, ab1 = 0;
   if (steps_ > 0) {
     const double r = dt / dtPrev_;
@@ -176,6 +190,8 @@ const StepStats& FluidSolver::step(double dt) {
   for (int a = 0; a < 3; ++a)
     forEachIndex(n, [&](size_t c) { u_[a][c] += delta_[a][c]; });
   mac_.extrapolateOutlets(u_);
+  stats_.secondsViscous = secondsSince(tViscous);
+  const auto tPressure = Clock::now();
 
   // 3. Projection: A phi = -h^2 div(u*) / dt, u = u* - dt grad(phi).
   mac_.divergence(u_, div_);
@@ -191,6 +207,7 @@ const StepStats& FluidSolver::step(double dt) {
         "(pressure.tolerance = {})",
         steps_ + 1, case_.pressureMaxIterations, ps.relativeResidual, case_.pressureTolerance));
   mac_.subtractGradient(phi_, dt, u_);
+  stats_.secondsPressure = secondsSince(tPressure);
   // 4. Rotational incremental pressure update: p += phi - nu/2 div(u*).
   forEachIndex(n, [&](size_t c) {
     if (topo_->isFluid(int64_t(c))) p_[c] += phi_[c] - 0.5 * nu * div_[c];
@@ -201,6 +218,7 @@ const StepStats& FluidSolver::step(double dt) {
   time_ += dt;
   ++steps_;
   stats_.maxDivergence = maxDivergence();
+  stats_.secondsTotal = secondsSince(tStart);
   return stats_;
 }
 
@@ -277,7 +295,7 @@ std::vector<double> FluidSolver::cellCentredVelocity(int a) const {
 }
 
 size_t FluidSolver::memoryBytes() const {
-  const size_t fieldBytes = (6 * 3 + 4) * topo_->cellCount() * sizeof(double);
+  const size_t fieldBytes = (8 * 3 + 4) * topo_->cellCount() * sizeof(double);
   return fieldBytes + topo_->memoryBytes() + mac_.memoryBytes() + poisson_->memoryBytes();
 }
 

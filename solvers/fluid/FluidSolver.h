@@ -19,6 +19,7 @@ struct StepStats {
   double pressureResidual = 0;
   int momentumIterations = 0;
   double maxDivergence = 0;  ///< max |div u| after projection, 1/s
+  double secondsAdvection = 0, secondsViscous = 0, secondsPressure = 0, secondsTotal = 0;
 };
 
 class FluidSolver {
@@ -65,7 +66,7 @@ class FluidSolver {
   std::shared_ptr<BlockTopology> topo_;
   MacGrid mac_;
   std::unique_ptr<PoissonMultigrid> poisson_;
-  FaceField u_, advPrev_, adv_, work_, rhs_, delta_;
+  FaceField u_, advPrev_, adv_, work_, rhs_, delta_, cgDirection_, cgProduct_;
   std::vector<double> p_, phi_, div_, poissonRhs_;
   double time_ = 0, dtPrev_ = 0;
   long steps_ = 0;

@@ -122,33 +122,39 @@ double MacGrid::ghost(int a, int b, int side, const Coord3& g, double u) const {
 
 void MacGrid::laplacian(const FaceField& u, FaceField& out, bool withWalls) const {
   const BlockTopology& t = *topo_;
-  const HaloTable& h = t.halo(1);
-  const int s = h.side, s2 = s * s;
   for (int a = 0; a < 3; ++a) {
     const auto& diag = lapDiag_[a];
     const auto& kind = kind_[a];
+    auto& o = out[a];
     forEachLeaf(t.leafCount(), [&](size_t leaf) {
-      thread_local std::vector<double> pad;
-      pad.resize(size_t(s) * s2);
-      gatherPadded(h, leaf, u[a].data(), pad.data());
-      for (int x = 0; x < kLeafDim; ++x)
-        for (int y = 0; y < kLeafDim; ++y) {
-          const int base = ((x + 1) * s + (y + 1)) * s + 1;
-          const size_t c0 = leaf * kLeafCells + leafOffset(x, y, 0);
-          for (int z = 0; z < kLeafDim; ++z) {
-            const size_t c = c0 + z;
-            if (kind[c] != kUnknown) {
-              out[a][c] = 0;
-              continue;
-            }
-            const int p = base + z;
-            out[a][c] = pad[p - 1] + pad[p + 1] + pad[p - s] + pad[p + s] + pad[p - s2] +
-                        pad[p + s2] - double(diag[c]) * pad[p];
-          }
-        }
+      forEachCellInLeaf7(t, leaf, u[a].data(),
+                         [&](size_t c, double v, double xm, double xp, double ym, double yp,
+                             double zm, double zp) {
+                           o[c] = kind[c] == kUnknown
+                                      ? (xm + xp) + (ym + yp) + (zm + zp) - double(diag[c]) * v
+                                      : 0.0;
+                         });
     });
     if (withWalls)
-      for (const auto& [c, w] : lapWall_[a]) out[a][c] += w;
+      for (const auto& [c, w] : lapWall_[a]) o[c] += w;
+  }
+}
+
+void MacGrid::helmholtz(const FaceField& in, double k, FaceField& out) const {
+  const BlockTopology& t = *topo_;
+  for (int a = 0; a < 3; ++a) {
+    const auto& diag = lapDiag_[a];
+    const auto& kind = kind_[a];
+    auto& o = out[a];
+    forEachLeaf(t.leafCount(), [&](size_t leaf) {
+      forEachCellInLeaf7(t, leaf, in[a].data(),
+                         [&](size_t c, double v, double xm, double xp, double ym, double yp,
+                             double zm, double zp) {
+                           const double lap =
+                               (xm + xp) + (ym + yp) + (zm + zp) - double(diag[c]) * v;
+                           o[c] = kind[c] == kUnknown ? v - k * lap : 0.0;
+                         });
+    });
   }
 }
 
@@ -306,15 +312,10 @@ Vec3d MacGrid::wallShearStress(const FaceField& u, int face, double viscosity) c
         const int64_t f = t.cellIndex(fg[0], fg[1], fg[2]);
         if (f < 0 || kind_[a][f] == kInactive) continue;
         const double weight = 0.5;
-        const double u1 = u[a][f];
-        const Coord3 g2 = shifted(fg, b, -side);
-        const int64_t f2 = t.cellIndex(g2[0], g2[1], g2[2]);
-        const double uw = bf.velocity[a];
-        double dudn;
-        if (f2 >= 0 && kind_[a][f2] != kInactive)
-          dudn = (9 * u1 - u[a][f2] - 8 * uw) / (3 * hh);  // exact for quadratic profiles
-        else
-          dudn = (u1 - uw) / (0.5 * hh);
+        // The scheme's own wall flux (ghost 2 u_w - u half a cell beyond): du/dn = 2 (u1 - u_w) / h.
+        // It is what the discrete momentum balance uses, so the wall stress balances the body
+        // force and the momentum flux exactly (a one-sided higher-order gradient does not).
+        const double dudn = 2 * (u[a][f] - bf.velocity[a]) / hh;
         tau[a] += weight * viscosity * dudn;
       }
     }

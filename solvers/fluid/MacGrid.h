@@ -42,6 +42,9 @@ class MacGrid {
   /// out_a = h^2 * Laplacian(u_a) on unknown faces (0 elsewhere). withWalls adds the moving-wall
   /// ghost terms; without them the operator is the homogeneous one (for solution increments).
   void laplacian(const FaceField& u, FaceField& out, bool withWalls) const;
+  /// out = in - k * h^2 Laplacian_hom(in) on unknown faces (0 elsewhere): the Crank-Nicolson
+  /// Helmholtz operator for velocity increments, with k = nu dt / (2 h^2).
+  void helmholtz(const FaceField& in, double k, FaceField& out) const;
   /// Diagonal of -h^2 * Laplacian at each unknown face (for Jacobi preconditioning).
   const std::vector<uint8_t>& laplacianDiagonal(int a) const { return lapDiag_[a]; }
 
@@ -55,7 +58,8 @@ class MacGrid {
   void gradient(const std::vector<double>& phi, FaceField& out) const;
 
   /// Mean tangential traction exerted by the fluid on box face f (Pa / density, i.e. nu du/dn),
-  /// from a one-sided second-order wall gradient. Zero components for non-wall faces.
+  /// from the scheme's wall flux nu 2 (u1 - u_wall) / h (conservative: in steady channel flow it
+  /// balances the body force exactly). Zero components for non-wall faces.
   Vec3d wallShearStress(const FaceField& u, int face, double viscosity) const;
 
   /// Largest |u_a| over active faces plus boundary velocities, per component.

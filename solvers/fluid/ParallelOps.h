@@ -48,8 +48,25 @@ double parallelMax(size_t n, F&& f) {
       [](double a, double b) { return std::max(a, b); });
 }
 
+/// Deterministic dot product; four interleaved partial sums per chunk so the loop pipelines.
 inline double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  return deterministicSum(a.size(), [&](size_t i) { return a[i] * b[i]; });
+  const double* x = a.data();
+  const double* y = b.data();
+  return tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<size_t>(0, a.size(), 4096), 0.0,
+      [&](const tbb::blocked_range<size_t>& r, double acc) {
+        double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+        size_t i = r.begin();
+        for (; i + 4 <= r.end(); i += 4) {
+          s0 += x[i] * y[i];
+          s1 += x[i + 1] * y[i + 1];
+          s2 += x[i + 2] * y[i + 2];
+          s3 += x[i + 3] * y[i + 3];
+        }
+        for (; i < r.end(); ++i) s0 += x[i] * y[i];
+        return acc + ((s0 + s1) + (s2 + s3));
+      },
+      std::plus<double>());
 }
 
 /// Calls body(i) for i in [0, n) in parallel chunks.

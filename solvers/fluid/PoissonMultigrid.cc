@@ -23,7 +23,9 @@ const Coord3 kDir[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}
 struct PoissonMultigrid::Level {
   std::shared_ptr<const BlockTopology> topo;
   std::vector<float> diag;          // 0 for non-fluid cells
-  std::vector<double> x, b, r, tmp;
+  // The V-cycle runs in single precision (mixed-precision preconditioning: half the memory
+  // traffic); the conjugate-gradient iteration around it stays in double.
+  std::vector<float> x, b, r, tmp;
   std::vector<int32_t> prolongSrc;  // per leaf of this level: 6^3 cells of the next coarser level
   std::vector<int32_t> restrictSrc; // per leaf of this level: 18^3 cells of the next finer level
   std::vector<float> prolongScale;  // 1 / (sum of trilinear weights of valid coarse cells)
@@ -51,10 +53,10 @@ PoissonMultigrid::PoissonMultigrid(std::shared_ptr<const BlockTopology> fine,
     level->topo = topo;
     const size_t n = topo->cellCount();
     level->diag.assign(n, 0.f);
-    level->x.assign(n, 0.0);
-    level->b.assign(n, 0.0);
-    level->r.assign(n, 0.0);
-    level->tmp.assign(n, 0.0);
+    level->x.assign(n, 0.f);
+    level->b.assign(n, 0.f);
+    level->r.assign(n, 0.f);
+    level->tmp.assign(n, 0.f);
     forEachIndex(n, [&](size_t c) {
       if (!topo->isFluid(int64_t(c))) return;
       const Coord3 p = topo->cellCoord(int64_t(c));
@@ -180,32 +182,19 @@ PoissonMultigrid::PoissonMultigrid(std::shared_ptr<const BlockTopology> fine,
                             std::to_string(nu) + " unknowns)");
   }
   r_.assign(fine->cellCount(), 0.0);
-  z_ = p_ = q_ = r_;
+  z_ = p_ = q_ = b_ = r_;
 }
 
 namespace {
 
-// (A x)_c for the cell at padded position p; diag == 0 marks non-fluid cells.
-inline double applyStencil(const double* pad, int p, int s, float diag) {
-  const int s2 = s * s;
-  return double(diag) * pad[p] -
-         (pad[p - 1] + pad[p + 1] + pad[p - s] + pad[p + s] + pad[p - s2] + pad[p + s2]);
-}
-
-template <typename Kernel>
-void forEachCellPadded(const BlockTopology& t, const std::vector<double>& x, Kernel&& kernel) {
-  const HaloTable& h = t.halo(1);
-  const int s = h.side;
+// Calls kernel(c, centre, sumOfSixNeighbours) for every cell, in parallel over leaves.
+template <typename T, typename Kernel>
+void forEachCellStencil(const BlockTopology& t, const std::vector<T>& x, Kernel&& kernel) {
   forEachLeaf(t.leafCount(), [&](size_t leaf) {
-    thread_local std::vector<double> pad;
-    pad.resize(size_t(s) * s * s);
-    gatherPadded(h, leaf, x.data(), pad.data());
-    for (int i = 0; i < kLeafDim; ++i)
-      for (int j = 0; j < kLeafDim; ++j) {
-        const int base = ((i + 1) * s + (j + 1)) * s + 1;
-        const size_t idx0 = leaf * kLeafCells + leafOffset(i, j, 0);
-        for (int k = 0; k < kLeafDim; ++k) kernel(idx0 + k, pad.data(), base + k, s);
-      }
+    forEachCellInLeaf7(t, leaf, x.data(),
+                       [&](size_t c, T centre, T xm, T xp, T ym, T yp, T zm, T zp) {
+                         kernel(c, centre, (xm + xp) + (ym + yp) + (zm + zp));
+                       });
   });
 }
 
@@ -213,8 +202,8 @@ void forEachCellPadded(const BlockTopology& t, const std::vector<double>& x, Ker
 
 void PoissonMultigrid::apply(const std::vector<double>& x, std::vector<double>& y) const {
   const Level& L = *levels_[0];
-  forEachCellPadded(*L.topo, x, [&](size_t c, const double* pad, int p, int s) {
-    y[c] = L.diag[c] > 0 ? applyStencil(pad, p, s, L.diag[c]) : 0.0;
+  forEachCellStencil(*L.topo, x, [&](size_t c, double centre, double sum) {
+    y[c] = L.diag[c] > 0 ? double(L.diag[c]) * centre - sum : 0.0;
   });
 }
 
@@ -223,14 +212,14 @@ void PoissonMultigrid::smooth(int l, int sweeps, bool zeroGuess) {
   int done = 0;
   if (zeroGuess) {
     forEachIndex(L.x.size(), [&](size_t c) {
-      L.x[c] = L.diag[c] > 0 ? kJacobiWeight * L.b[c] / L.diag[c] : 0.0;
+      L.x[c] = L.diag[c] > 0 ? float(kJacobiWeight) * L.b[c] / L.diag[c] : 0.f;
     });
     done = 1;
   }
   for (; done < sweeps; ++done) {
-    forEachCellPadded(*L.topo, L.x, [&](size_t c, const double* pad, int p, int s) {
+    forEachCellStencil(*L.topo, L.x, [&](size_t c, float centre, float sum) {
       const float d = L.diag[c];
-      L.tmp[c] = d > 0 ? pad[p] + kJacobiWeight * (L.b[c] - applyStencil(pad, p, s, d)) / d : 0.0;
+      L.tmp[c] = d > 0 ? centre + float(kJacobiWeight) * (L.b[c] - (d * centre - sum)) / d : 0.f;
     });
     L.x.swap(L.tmp);
   }
@@ -238,9 +227,9 @@ void PoissonMultigrid::smooth(int l, int sweeps, bool zeroGuess) {
 
 void PoissonMultigrid::residual(int l) {
   Level& L = *levels_[l];
-  forEachCellPadded(*L.topo, L.x, [&](size_t c, const double* pad, int p, int s) {
+  forEachCellStencil(*L.topo, L.x, [&](size_t c, float centre, float sum) {
     const float d = L.diag[c];
-    L.r[c] = d > 0 ? L.b[c] - applyStencil(pad, p, s, d) : 0.0;
+    L.r[c] = d > 0 ? L.b[c] - (d * centre - sum) : 0.f;
   });
 }
 
@@ -249,13 +238,13 @@ void PoissonMultigrid::restrictResidual(int l) {
   // each fine value scaled by its prolongation normalisation (exact transpose of prolongateAdd).
   const Level& F = *levels_[l];
   Level& C = *levels_[l + 1];
-  constexpr double w[4] = {0.25, 0.75, 0.75, 0.25};
+  constexpr float w[4] = {0.25f, 0.75f, 0.75f, 0.25f};
   constexpr int n = kRestrictSide * kRestrictSide * kRestrictSide;
   forEachLeaf(C.topo->leafCount(), [&](size_t leaf) {
-    thread_local std::vector<double> pad(n);
+    thread_local std::vector<float> pad(n);
     const int32_t* src = C.restrictSrc.data() + leaf * n;
     const auto& scale = F.prolongScale;
-    for (int q = 0; q < n; ++q) pad[q] = src[q] >= 0 ? F.r[src[q]] * double(scale[src[q]]) : 0.0;
+    for (int q = 0; q < n; ++q) pad[q] = src[q] >= 0 ? F.r[src[q]] * scale[src[q]] : 0.f;
     for (int X = 0; X < kLeafDim; ++X)
       for (int Y = 0; Y < kLeafDim; ++Y)
         for (int Z = 0; Z < kLeafDim; ++Z) {
@@ -264,15 +253,15 @@ void PoissonMultigrid::restrictResidual(int l) {
             C.b[c] = 0;
             continue;
           }
-          double sum = 0;
+          float sum = 0;
           for (int a = 0; a < 4; ++a)
             for (int b = 0; b < 4; ++b) {
-              const double* row = &pad[((2 * X + a) * kRestrictSide + 2 * Y + b) * kRestrictSide +
-                                       2 * Z];
-              const double wab = w[a] * w[b];
+              const float* row = &pad[((2 * X + a) * kRestrictSide + 2 * Y + b) * kRestrictSide +
+                                      2 * Z];
+              const float wab = w[a] * w[b];
               sum += wab * (w[0] * row[0] + w[1] * row[1] + w[2] * row[2] + w[3] * row[3]);
             }
-          C.b[c] = 0.5 * sum;
+          C.b[c] = 0.5f * sum;
         }
   });
 }
@@ -283,9 +272,9 @@ void PoissonMultigrid::prolongateAdd(int l) {
   const Level& C = *levels_[l + 1];
   constexpr int n = kProlongSide * kProlongSide * kProlongSide;
   forEachLeaf(F.topo->leafCount(), [&](size_t leaf) {
-    thread_local std::vector<double> pad(n);
+    thread_local std::vector<float> pad(n);
     const int32_t* src = F.prolongSrc.data() + leaf * n;
-    for (int q = 0; q < n; ++q) pad[q] = src[q] >= 0 ? C.x[src[q]] : 0.0;
+    for (int q = 0; q < n; ++q) pad[q] = src[q] >= 0 ? C.x[src[q]] : 0.f;
     for (int x = 0; x < kLeafDim; ++x)
       for (int y = 0; y < kLeafDim; ++y)
         for (int z = 0; z < kLeafDim; ++z) {
@@ -296,34 +285,38 @@ void PoissonMultigrid::prolongateAdd(int l) {
           const int ix[2] = {px, (x & 1) ? px + 1 : px - 1};
           const int iy[2] = {py, (y & 1) ? py + 1 : py - 1};
           const int iz[2] = {pz, (z & 1) ? pz + 1 : pz - 1};
-          constexpr double w[2] = {0.75, 0.25};
-          double sum = 0;
+          constexpr float w[2] = {0.75f, 0.25f};
+          float sum = 0;
           for (int a = 0; a < 2; ++a)
             for (int b = 0; b < 2; ++b)
               for (int d = 0; d < 2; ++d)
                 sum += w[a] * w[b] * w[d] *
                        pad[(ix[a] * kProlongSide + iy[b]) * kProlongSide + iz[d]];
-          F.x[c] += sum * double(F.prolongScale[c]);
+          F.x[c] += sum * F.prolongScale[c];
         }
   });
 }
 
-void PoissonMultigrid::vcycle(int l) {
+void PoissonMultigrid::vcycle(int l, bool firstSweepDone) {
   Level& L = *levels_[l];
   if (l == int(levels_.size()) - 1) {
     const size_t nu = coarse_->cellOfUnknown.size();
-    std::fill(L.x.begin(), L.x.end(), 0.0);
+    std::fill(L.x.begin(), L.x.end(), 0.f);
     if (nu == 0) return;
     Eigen::VectorXd rhs(nu);
     for (size_t u = 0; u < nu; ++u) rhs[u] = L.b[coarse_->cellOfUnknown[u]];
     const Eigen::VectorXd sol = coarse_->chol.solve(rhs);
-    for (size_t u = 0; u < nu; ++u) L.x[coarse_->cellOfUnknown[u]] = sol[u];
+    for (size_t u = 0; u < nu; ++u) L.x[coarse_->cellOfUnknown[u]] = float(sol[u]);
     return;
   }
-  smooth(l, kSweeps, true);
+  if (firstSweepDone) {
+    if (kSweeps > 1) smooth(l, kSweeps - 1, false);
+  } else {
+    smooth(l, kSweeps, true);
+  }
   residual(l);
   restrictResidual(l);
-  vcycle(l + 1);
+  vcycle(l + 1, false);
   prolongateAdd(l);
   smooth(l, kSweeps, false);
 }
@@ -338,20 +331,52 @@ void PoissonMultigrid::removeMean(std::vector<double>& v) const {
 }
 
 void PoissonMultigrid::precondition(const std::vector<double>& r, std::vector<double>& z) {
+  double mean = 0;
+  preconditionDot(r, z, mean);
+  if (singular_)
+    forEachIndex(z.size(), [&](size_t c) {
+      if (levels_[0]->diag[c] > 0) z[c] -= mean;
+    });
+}
+
+double PoissonMultigrid::preconditionDot(const std::vector<double>& r, std::vector<double>& z,
+                                         double& mean) {
   Level& L = *levels_[0];
-  L.b = r;
-  vcycle(0);
-  z = L.x;
-  if (singular_) removeMean(z);
+  // b = r in single precision, fused with the first (zero-guess) Jacobi sweep.
+  forEachIndex(r.size(), [&](size_t c) {
+    const float b = float(r[c]);
+    L.b[c] = b;
+    L.x[c] = L.diag[c] > 0 ? float(kJacobiWeight) * b / L.diag[c] : 0.f;
+  });
+  vcycle(0, true);
+  // z = x, with sum(z), sum(r) and r . z in the same pass. For a closed domain the returned
+  // r . z is that of the mean-free z - mean (the caller subtracts the mean when it uses z).
+  using Sums = std::array<double, 3>;
+  const Sums sums = tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<size_t>(0, r.size(), 4096), Sums{0, 0, 0},
+      [&](const tbb::blocked_range<size_t>& range, Sums acc) {
+        for (size_t c = range.begin(); c != range.end(); ++c) {
+          z[c] = double(L.x[c]);
+          if (L.diag[c] <= 0) continue;
+          acc[0] += z[c];
+          acc[1] += r[c];
+          acc[2] += r[c] * z[c];
+        }
+        return acc;
+      },
+      [](const Sums& x, const Sums& y) { return Sums{x[0] + y[0], x[1] + y[1], x[2] + y[2]}; });
+  mean = singular_ ? sums[0] / double(L.topo->fluidCount()) : 0.0;
+  return sums[2] - mean * sums[1];
 }
 
 PoissonSolveStats PoissonMultigrid::solve(const std::vector<double>& bIn, std::vector<double>& x,
                                           double tolerance, int maxIterations) {
   const Level& L = *levels_[0];
   const size_t n = x.size();
-  std::vector<double> b = bIn;
+  std::vector<double>& b = b_;
   forEachIndex(n, [&](size_t c) {
-    if (L.diag[c] <= 0) b[c] = 0, x[c] = 0;
+    b[c] = L.diag[c] > 0 ? bIn[c] : 0.0;
+    if (L.diag[c] <= 0) x[c] = 0;
   });
   if (singular_) removeMean(b);
   PoissonSolveStats stats;
@@ -365,17 +390,17 @@ PoissonSolveStats PoissonMultigrid::solve(const std::vector<double>& bIn, std::v
     stats.relativeResidual = bNorm > 0 ? rNorm / bNorm : 0;
     return stats;
   }
-  precondition(r_, z_);
-  p_ = z_;
-  double rz = dot(r_, z_);
+  double mean = 0;
+  double rz = preconditionDot(r_, z_, mean);
+  forEachIndex(n, [&](size_t c) { p_[c] = L.diag[c] > 0 ? z_[c] - mean : 0.0; });
   for (int it = 1; it <= maxIterations; ++it) {
     apply(p_, q_);
     const double alpha = rz / dot(p_, q_);
-    forEachIndex(n, [&](size_t c) {
+    rNorm = std::sqrt(deterministicSum(n, [&](size_t c) {
       x[c] += alpha * p_[c];
       r_[c] -= alpha * q_[c];
-    });
-    rNorm = std::sqrt(dot(r_, r_));
+      return r_[c] * r_[c];
+    }));
     stats.iterations = it;
     stats.relativeResidual = rNorm / bNorm;
     if (!std::isfinite(rNorm)) break;
@@ -383,20 +408,21 @@ PoissonSolveStats PoissonMultigrid::solve(const std::vector<double>& bIn, std::v
       stats.converged = true;
       break;
     }
-    precondition(r_, z_);
-    const double rzNew = dot(r_, z_);
+    const double rzNew = preconditionDot(r_, z_, mean);
     const double beta = rzNew / rz;
     rz = rzNew;
-    forEachIndex(n, [&](size_t c) { p_[c] = z_[c] + beta * p_[c]; });
+    forEachIndex(n, [&](size_t c) {
+      p_[c] = L.diag[c] > 0 ? (z_[c] - mean) + beta * p_[c] : 0.0;
+    });
   }
   if (singular_) removeMean(x);
   return stats;
 }
 
 size_t PoissonMultigrid::memoryBytes() const {
-  size_t bytes = (r_.size() + z_.size() + p_.size() + q_.size()) * 8;
+  size_t bytes = (r_.size() + z_.size() + p_.size() + q_.size() + b_.size()) * 8;
   for (const auto& l : levels_) {
-    bytes += l->diag.size() * 4 + (l->x.size() + l->b.size() + l->r.size() + l->tmp.size()) * 8;
+    bytes += l->diag.size() * 4 + (l->x.size() + l->b.size() + l->r.size() + l->tmp.size()) * 4;
     bytes += (l->prolongSrc.size() + l->restrictSrc.size()) * 4;
     if (l.get() != levels_.front().get()) bytes += l->topo->memoryBytes();
   }

@@ -50,7 +50,8 @@ class PoissonMultigrid {
  private:
   struct Level;
   struct CoarseSolver;
-  void vcycle(int l);
+  void vcycle(int l, bool firstSweepDone);
+  double preconditionDot(const std::vector<double>& r, std::vector<double>& z, double& mean);
   void smooth(int l, int sweeps, bool zeroGuess);
   void residual(int l);
   void restrictResidual(int l);
@@ -61,7 +62,7 @@ class PoissonMultigrid {
   std::unique_ptr<CoarseSolver> coarse_;
   std::array<bool, 6> open_{};
   bool singular_ = false;
-  std::vector<double> r_, z_, p_, q_;  // CG work vectors on the finest level
+  std::vector<double> r_, z_, p_, q_, b_;  // CG work vectors on the finest level
 };
 
 }  // namespace hfdib

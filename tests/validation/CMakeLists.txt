@@ -5,4 +5,4 @@ hfdib_add_test(NAME validation_taylor_green LABEL validation SOURCES test_taylor
 hfdib_add_test(NAME validation_cavity LABEL validation SOURCES test_cavity.cc LIBS ${VLIBS}
                FILTER "Cavity.Re100" TIMEOUT 900)
 hfdib_add_test(NAME validation_cavity LABEL long SOURCES test_cavity.cc LIBS ${VLIBS}
-               FILTER "Cavity.Re1000" TIMEOUT 10800)
+               FILTER "Cavity.Re1000*" TIMEOUT 10800)

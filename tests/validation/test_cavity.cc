@@ -1,5 +1,6 @@
 // Lid-driven cavity (quasi-2D: periodic in z) against Ghia, Ghia & Shin 1982 (Tables I, II):
 // u along the vertical centre line x = 0.5 and v along the horizontal centre line y = 0.5.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -46,11 +47,12 @@ double interpolate(const std::vector<double>& pos, const std::vector<double>& va
   return v.back();
 }
 
-void runCavity(int re, int n, double tolerance, double endTime) {
+void runCavity(int re, int n, double tolerance, double endTime, const std::string& scheme) {
   const std::string cells = "domain.cells=[" + std::to_string(n) + "," + std::to_string(n) + ",8]";
-  const std::string size = "domain.size=[1,1," + std::to_string(8.0 / n) + "]";
+  const std::string size = "domain.size=[1,1," + fmt::format("{:.17g}", 8.0 / n) + "]";
   FluidSolver s(fluidCase({cells, size, "boundary.y_max.velocity=[1,0,0]",
-                           "fluid.viscosity=" + std::to_string(1.0 / re)}));
+                           "fluid.viscosity=" + fmt::format("{:.17g}", 1.0 / re),
+                           "fluid.advection=" + scheme}));
   const auto r = advance(s, endTime, 1.0, 0.5, 1e3, 0, 1e-7);
   const auto& t = s.topology();
   const double h = t.voxelSize();
@@ -64,8 +66,10 @@ void runCavity(int re, int n, double tolerance, double endTime) {
     xv.push_back((i + 0.5) * h);
     vv.push_back(s.velocity()[1][t.cellIndex(i, n / 2, 0)]);
   }
+  const std::string name =
+      "cavity_re" + std::to_string(re) + "_n" + std::to_string(n) + "_" + scheme;
   double devU = 0, devV = 0;
-  std::ofstream csv(validationDir("cavity") + "/re" + std::to_string(re) + "_centrelines.csv");
+  std::ofstream csv(validationDir("cavity") + "/" + name + "_centrelines.csv");
   csv << "y,u,u_ghia,x,v,v_ghia\n";
   for (const auto& g : readGhia()) {
     const double u = interpolate(yu, uu, g.y, 0, 1), v = interpolate(xv, vv, g.x, 0, 0);
@@ -77,7 +81,6 @@ void runCavity(int re, int n, double tolerance, double endTime) {
   std::printf("cavity Re=%d %dx%dx8: %ld steps to t=%.2f, %.1f s; max |u-u_ghia| %.4f, "
               "max |v-v_ghia| %.4f, max div h/U %.2e\n",
               re, n, n, r.steps, s.time(), r.wallSeconds, devU, devV, r.maxDivergenceScaled);
-  const std::string name = "cavity_re" + std::to_string(re) + "_n" + std::to_string(n);
   recordValidation(name, "max_dev_u_centreline_over_U", devU, 0, tolerance, "-", devU <= tolerance);
   recordValidation(name, "max_dev_v_centreline_over_U", devV, 0, tolerance, "-", devV <= tolerance);
   recordValidation(name, "max_divergence_h_over_U", r.maxDivergenceScaled, 0, 1e-6, "-",
@@ -89,5 +92,7 @@ void runCavity(int re, int n, double tolerance, double endTime) {
 
 }  // namespace
 
-TEST(Cavity, Re100) { runCavity(100, 64, 0.01, 40.0); }
-TEST(Cavity, Re1000) { runCavity(1000, 128, 0.02, 150.0); }
+// Tolerances from the issue: 0.01 U at Re = 100, 0.02 U at Re = 1000.
+TEST(Cavity, Re100) { runCavity(100, 64, 0.01, 40.0, "van_leer"); }
+TEST(Cavity, Re1000) { runCavity(1000, 128, 0.02, 150.0, "central"); }
+TEST(Cavity, Re1000VanLeer) { runCavity(1000, 128, 0.02, 150.0, "van_leer"); }

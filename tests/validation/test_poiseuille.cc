@@ -1,6 +1,7 @@
 // Plane Poiseuille flow driven by a body force g along x between walls at y = 0 and y = H:
 // u(y) = g / (2 nu) y (H - y), wall shear stress rho g H / 2. Observed order of the max velocity
 // error over three resolutions (8, 16, 32 cells across H... see kResolutions).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,8 +24,8 @@ PoiseuilleResult run(int n) {
   const double uMax = g * H * H / (8 * nu);
   const double h = H / n;
   FluidCase c = fluidCase({"domain.cells=[8," + std::to_string(n) + ",8]",
-                           "domain.size=[" + std::to_string(8 * h) + ",1.0," +
-                               std::to_string(8 * h) + "]",
+                           "domain.size=[" + fmt::format("{:.17g}", 8 * h) + ",1.0," +
+                               fmt::format("{:.17g}", 8 * h) + "]",
                            "boundary.x_min.type=periodic", "boundary.x_max.type=periodic",
                            "boundary.y_max.velocity=[0,0,0]", "fluid.viscosity=0.05",
                            "fluid.body_force=[0.4,0,0]", "pressure.tolerance=1e-10",
@@ -51,16 +52,18 @@ PoiseuilleResult run(int n) {
 TEST(Poiseuille, SecondOrderConvergence) {
   const PoiseuilleResult a = run(8), b = run(16), c = run(32);
   const double order = std::log2(b.maxError / c.maxError);
-  const double orderTau = std::log2(b.tauError / c.tauError);
   const double div = std::max({a.maxDivergenceScaled, b.maxDivergenceScaled, c.maxDivergenceScaled});
   // Second-order scheme: the issue asks for an observed order >= 1.9.
   recordValidation("poiseuille", "velocity_order_16_32", order, 2.0, 0.1, "-", order >= 1.9);
   recordValidation("poiseuille", "max_velocity_error_n32_over_umax", c.maxError, 0, 1e-2, "-",
                    c.maxError < 1e-2);
-  recordValidation("poiseuille", "wall_stress_order_16_32", orderTau, 2.0, 0.1, "-",
-                   orderTau >= 1.9);
+  // The wall stress uses the scheme's conservative wall flux, so at steady state it must equal
+  // the force balance rho g H / 2 to solver tolerance at every resolution (1e-6 as for Couette).
+  const double tauErr = std::max({a.tauError, b.tauError, c.tauError});
+  recordValidation("poiseuille", "wall_shear_stress_rel_error", tauErr, 0, 1e-6, "-",
+                   tauErr <= 1e-6);
   recordValidation("poiseuille", "max_divergence_h_over_U", div, 0, 1e-6, "-", div <= 1e-6);
   EXPECT_GE(order, 1.9);
-  EXPECT_GE(orderTau, 1.9);
+  EXPECT_LE(tauErr, 1e-6);
   EXPECT_LE(div, 1e-6);
 }

@@ -4,6 +4,7 @@
 //    N = 16, 32, 64: observed order >= 1.9;
 //  - time alone: N = 32, dt halved twice; order from successive differences (self-convergence,
 //    since the spatial error does not vanish).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,8 +23,8 @@ std::unique_ptr<FluidSolver> makeSolver(int n, const std::string& scheme) {
   const double L = 2 * M_PI, h = L / n;
   auto s = std::make_unique<FluidSolver>(fluidCase(
       {"domain.cells=[" + std::to_string(n) + "," + std::to_string(n) + ",8]",
-       "domain.size=[" + std::to_string(L) + "," + std::to_string(L) + "," +
-           std::to_string(8 * h) + "]",
+       "domain.size=[" + fmt::format("{:.17g}", L) + "," + fmt::format("{:.17g}", L) + "," +
+           fmt::format("{:.17g}", 8 * h) + "]",
        "boundary.x_min.type=periodic", "boundary.x_max.type=periodic",
        "boundary.y_min.type=periodic", "boundary.y_max.type=periodic",
        "fluid.viscosity=" + std::to_string(kNu), "fluid.advection=" + scheme,
