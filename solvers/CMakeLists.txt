@@ -9,5 +9,5 @@ add_library(hfdib_solvers
 target_include_directories(hfdib_solvers PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(hfdib_solvers PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(hfdib_solvers
-  PUBLIC hfdib_engine hfdib_geometry
+  PUBLIC hfdib_engine
   PRIVATE Eigen3::Eigen ${CHOLMOD_LIBRARY})

@@ -30,7 +30,7 @@ struct FluidCase {
   std::string advection = "van_leer";       ///< "central" or "van_leer"
   double pressureTolerance = 1e-6;          ///< relative residual of the Poisson solve
   int pressureMaxIterations = 100;
-  double momentumTolerance = 1e-8;          ///< relative residual of the Helmholtz solves
+  double momentumTolerance = 1e-6;          ///< relative residual of the Helmholtz solves
   int momentumMaxIterations = 200;
   std::string initial = "rest";             ///< "rest" or "taylor_green"
   double initialVelocity = 1;               ///< amplitude of the initial field, m/s

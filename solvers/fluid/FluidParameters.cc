@@ -37,7 +37,7 @@ void declareFluidParameters(ParameterSet& p) {
                 "Relative residual at which the pressure Poisson solve (MGPCG) stops.");
   p.declareInt("pressure.max_iterations", 100, 1, 100000, "-",
                "Iteration limit of the pressure solve; reaching it is reported as an error.");
-  p.declareReal("momentum.tolerance", 1e-8, 1e-14, 1e-1, "-",
+  p.declareReal("momentum.tolerance", 1e-6, 1e-14, 1e-1, "-",
                 "Relative residual of the implicit (Crank-Nicolson) viscous solves.");
   p.declareInt("momentum.max_iterations", 500, 1, 100000, "-",
                "Iteration limit of the viscous solves.");

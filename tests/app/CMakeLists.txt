@@ -25,3 +25,8 @@ hfdib_app_test(non_cubic_cells 2 "must give cubic cells" run ${CASES}/tiny_cavit
 hfdib_app_test(half_periodic 2 "periodic must be set on both faces" run ${CASES}/tiny_cavity.toml -o @OUT@ --set boundary.x_min.type=periodic)
 hfdib_app_test(bad_option 2 "threads" run ${CASES}/tiny_cavity.toml --threads 0)
 hfdib_app_test(nan_stops 3 "field '.*' became NaN/Inf|pressure solve|viscous solve" run ${CASES}/unstable.toml -o @OUT@)
+
+# docs/CASEFILE.md must match the declarations in the code.
+add_test(NAME app_casefile_docs_current
+  COMMAND bash -c "${PROJECT_SOURCE_DIR}/scripts/gen_casefile_docs.sh $<TARGET_FILE:hfdib> ${PROJECT_BINARY_DIR}/CASEFILE.generated.md && diff ${PROJECT_BINARY_DIR}/CASEFILE.generated.md ${PROJECT_SOURCE_DIR}/docs/CASEFILE.md && echo 'docs/CASEFILE.md is current'")
+set_tests_properties(app_casefile_docs_current PROPERTIES LABELS app)

@@ -6,3 +6,4 @@ hfdib_add_test(NAME validation_cavity LABEL validation SOURCES test_cavity.cc LI
                FILTER "Cavity.Re100" TIMEOUT 900)
 hfdib_add_test(NAME validation_cavity LABEL long SOURCES test_cavity.cc LIBS ${VLIBS}
                FILTER "Cavity.Re1000*" TIMEOUT 10800)
+hfdib_add_test(NAME validation_channel LABEL validation SOURCES test_channel_inlet.cc LIBS ${VLIBS})

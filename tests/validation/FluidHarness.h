@@ -27,7 +27,8 @@ struct AdvanceResult {
 /// Advances to endTime (dtFixed > 0: fixed steps; else CFL/viscous-number limited). Stops early
 /// when max|du| * h / (dt U^2) < steadyTolerance (if > 0).
 inline AdvanceResult advance(FluidSolver& s, double endTime, double velocityScale, double cfl,
-                             double diffusionMax, double dtFixed = 0, double steadyTolerance = 0) {
+                             double diffusionMax, double dtFixed = 0, double steadyTolerance = 0,
+                             long progressEvery = 0) {
   AdvanceResult r;
   const auto start = std::chrono::steady_clock::now();
   const double h = s.topology().voxelSize();
@@ -39,6 +40,9 @@ inline AdvanceResult advance(FluidSolver& s, double endTime, double velocityScal
     ++r.steps;
     r.maxDivergenceScaled = std::max(r.maxDivergenceScaled, st.maxDivergence * h / velocityScale);
     r.maxPressureIterations = std::max(r.maxPressureIterations, st.pressureIterations);
+    if (progressEvery > 0 && r.steps % progressEvery == 0)
+      std::printf("  step %ld t %.4f dt %.3e p-iter %d\n", r.steps, s.time(), dt,
+                  st.pressureIterations);
     if (steadyTolerance > 0) {
       double change = 0;
       for (int a = 0; a < 3; ++a)
@@ -46,6 +50,9 @@ inline AdvanceResult advance(FluidSolver& s, double endTime, double velocityScal
           change = std::max(change, std::abs(s.velocity()[a][c] - prev[a][c]));
       prev = s.velocity();
       if (change * h / (dt * velocityScale * velocityScale) < steadyTolerance) break;
+      if (progressEvery > 0 && r.steps % progressEvery == 0)
+        std::printf("  steadiness %.3e (stops below %.1e)\n",
+                    change * h / (dt * velocityScale * velocityScale), steadyTolerance);
     }
   }
   r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -47,13 +47,14 @@ double interpolate(const std::vector<double>& pos, const std::vector<double>& va
   return v.back();
 }
 
-void runCavity(int re, int n, double tolerance, double endTime, const std::string& scheme) {
+void runCavity(int re, int n, double tolerance, double endTime, const std::string& scheme,
+               double steadyTolerance) {
   const std::string cells = "domain.cells=[" + std::to_string(n) + "," + std::to_string(n) + ",8]";
   const std::string size = "domain.size=[1,1," + fmt::format("{:.17g}", 8.0 / n) + "]";
   FluidSolver s(fluidCase({cells, size, "boundary.y_max.velocity=[1,0,0]",
                            "fluid.viscosity=" + fmt::format("{:.17g}", 1.0 / re),
                            "fluid.advection=" + scheme}));
-  const auto r = advance(s, endTime, 1.0, 0.5, 1e3, 0, 1e-7);
+  const auto r = advance(s, endTime, 1.0, 0.5, 1e3, 0, steadyTolerance, 2000);
   const auto& t = s.topology();
   const double h = t.voxelSize();
   // u on faces x = n/2 (x = 0.5), z = 0; v on faces y = n/2.
@@ -93,6 +94,9 @@ void runCavity(int re, int n, double tolerance, double endTime, const std::strin
 }  // namespace
 
 // Tolerances from the issue: 0.01 U at Re = 100, 0.02 U at Re = 1000.
-TEST(Cavity, Re100) { runCavity(100, 64, 0.01, 40.0, "van_leer"); }
-TEST(Cavity, Re1000) { runCavity(1000, 128, 0.02, 150.0, "central"); }
-TEST(Cavity, Re1000VanLeer) { runCavity(1000, 128, 0.02, 150.0, "van_leer"); }
+// Steady when max |du| h / (dt U^2) < tolerance: 1e-7 at Re = 100; at Re = 1000 the slow
+// secondary vortices settle much later, 1e-6 (or t = 80) is reached with centre lines converged
+// to 1e-3 (checked against a run to t = 150).
+TEST(Cavity, Re100) { runCavity(100, 64, 0.01, 40.0, "van_leer", 1e-7); }
+TEST(Cavity, Re1000) { runCavity(1000, 128, 0.02, 80.0, "central", 1e-6); }
+TEST(Cavity, Re1000VanLeer) { runCavity(1000, 128, 0.02, 80.0, "van_leer", 1e-6); }
