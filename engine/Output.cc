@@ -28,11 +28,16 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
   commitFile(tmp, path);
 }
 
-CsvSeries::CsvSeries(const std::string& path, const std::vector<std::string>& columns)
-    : out_(path, std::ios::trunc), columns_(columns.size()) {
+CsvSeries::CsvSeries(const std::string& path, const std::vector<std::string>& columns,
+                     bool append)
+    : columns_(columns.size()) {
+  const bool continuing = append && std::filesystem::exists(path);
+  out_.open(path, continuing ? std::ios::app : std::ios::trunc);
   if (!out_) throw IoError(fmt::format("cannot write '{}'", path));
-  for (size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];
-  out_ << '\n';
+  if (!continuing) {
+    for (size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];
+    out_ << '\n';
+  }
   out_ << std::setprecision(std::numeric_limits<double>::max_digits10);
 }
 

@@ -19,7 +19,8 @@ void commitFile(const std::string& tmpPath, const std::string& path);
 class CsvSeries {
  public:
   CsvSeries() = default;
-  CsvSeries(const std::string& path, const std::vector<std::string>& columns);
+  /// append: continue an existing file (restart) instead of starting a new one.
+  CsvSeries(const std::string& path, const std::vector<std::string>& columns, bool append = false);
   void append(const std::vector<double>& row);
   bool isOpen() const { return out_.is_open(); }
 

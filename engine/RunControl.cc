@@ -26,6 +26,9 @@ void declareRunParameters(ParameterSet& p) {
                 "Simulated time between field snapshots (0: only the final state).");
   p.declareBool("output.vdb", true, "Write OpenVDB snapshots (fields_NNNNN.vdb).");
   p.declareBool("output.xdmf", true, "Write XDMF/HDF5 snapshots for ParaView (fields_NNNNN.xmf).");
+  p.declareReal("output.checkpoint_interval", 600.0, 0.0, 1e9, "s (wall clock)",
+                "Wall-clock time between checkpoints (OUTDIR/checkpoint.bin, also written at the "
+                "end); restart with 'hfdib run CASE --restart OUTDIR/checkpoint.bin'. 0: off.");
 }
 
 TimeControl timeControlFromParameters(const ParameterSet& p) {
@@ -47,6 +50,7 @@ OutputControl outputControlFromParameters(const ParameterSet& p) {
   o.fieldsInterval = p.getReal("output.fields_interval");
   o.vdb = p.getBool("output.vdb");
   o.xdmf = p.getBool("output.xdmf");
+  o.checkpointSeconds = p.getReal("output.checkpoint_interval");
   return o;
 }
 

@@ -23,6 +23,7 @@ struct OutputControl {
   double fieldsInterval = 0;    ///< s between field snapshots (0: final only)
   bool vdb = true;
   bool xdmf = true;
+  double checkpointSeconds = 600;  ///< wall-clock seconds between checkpoints (0: off)
 };
 
 void declareRunParameters(ParameterSet& params);

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 
 #include "engine/Errors.h"
@@ -38,6 +40,7 @@ double referenceSpeed(const FluidCase& c, const FluidSolver& s) {
 class SnapshotWriter {
  public:
   SnapshotWriter(const std::string& dir, const OutputControl& oc) : dir_(dir), oc_(oc) {}
+  int& index() { return index_; }
   std::string write(const FluidSolver& s) {
     const std::string base = fmt::format("{}/fields_{:05d}", dir_, index_++);
     const BlockTopology& t = s.topology();
@@ -68,6 +71,31 @@ class SnapshotWriter {
   int index_ = 0;
 };
 
+// Checkpoint = solver state + snapshot counter + next snapshot time, written atomically.
+void writeCheckpoint(const std::string& path, const FluidSolver& solver, int snapshotIndex,
+                     double nextSnapshot) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw IoError(fmt::format("cannot write checkpoint '{}'", tmp));
+    solver.saveState(out);
+    out.write(reinterpret_cast<const char*>(&snapshotIndex), sizeof(snapshotIndex));
+    out.write(reinterpret_cast<const char*>(&nextSnapshot), sizeof(nextSnapshot));
+    if (!out) throw IoError(fmt::format("error while writing checkpoint '{}'", tmp));
+  }
+  commitFile(tmp, path);
+}
+
+void readCheckpoint(const std::string& path, FluidSolver& solver, int& snapshotIndex,
+                    double& nextSnapshot) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("cannot open checkpoint '{}'", path));
+  solver.loadState(in, path);
+  in.read(reinterpret_cast<char*>(&snapshotIndex), sizeof(snapshotIndex));
+  in.read(reinterpret_cast<char*>(&nextSnapshot), sizeof(nextSnapshot));
+  if (!in) throw InputError(fmt::format("checkpoint '{}' is truncated", path));
+}
+
 }  // namespace
 
 RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
@@ -80,6 +108,13 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
   logger().info("HFDIB-VDB {} | case {}", HFDIB_VERSION, options.caseSource);
   FluidSolver solver(fc);
   const BlockTopology& topo = solver.topology();
+  int restartSnapshot = 0;
+  double restartNext = 0;
+  if (!options.restartPath.empty()) {
+    readCheckpoint(options.restartPath, solver, restartSnapshot, restartNext);
+    logger().info("restarted from {} at step {}, t = {:.6g} s", options.restartPath,
+                  solver.stepCount(), solver.time());
+  }
   RunSummary summary;
   summary.fluidCells = topo.fluidCount();
   logger().info("grid {} x {} x {} cells, h = {:.4g} m, {} fluid cells in {} leaves, {} multigrid "
@@ -114,13 +149,18 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
     for (int a = 0; a < 3; ++a)
       if (a != f / 2) cols.push_back(fmt::format("tau_{}_{}", kFaceNames[f], "xyz"[a]));
   }
-  CsvSeries series(dir + "/series.csv", cols);
+  const bool restarted = !options.restartPath.empty();
+  CsvSeries series(dir + "/series.csv", cols, restarted);
   SnapshotWriter snapshots(dir, oc);
+  if (restarted) snapshots.index() = restartSnapshot;
   ProgressReporter progress(tc.endTime);
 
   std::optional<FaceField> previous;
   if (tc.steadyTolerance > 0) previous = solver.velocity();
   double nextSnapshot = oc.fieldsInterval > 0 ? oc.fieldsInterval : 1e300;
+  if (restarted) nextSnapshot = restartNext;
+  const std::string checkpointPath = dir + "/checkpoint.bin";
+  auto lastCheckpoint = std::chrono::steady_clock::now();
   std::string lastGood = "none";
   const double h = fc.voxelSize;
   bool steady = false;
@@ -167,6 +207,13 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
       lastGood = snapshots.write(solver);
       nextSnapshot += oc.fieldsInterval;
     }
+    if (oc.checkpointSeconds > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - lastCheckpoint).count() >=
+            oc.checkpointSeconds) {
+      writeCheckpoint(checkpointPath, solver, snapshots.index(), nextSnapshot);
+      lastCheckpoint = std::chrono::steady_clock::now();
+      logger().info("checkpoint written at step {} ({})", solver.stepCount(), checkpointPath);
+    }
     if (previous) {
       double change = 0;
       for (int a = 0; a < 3; ++a)
@@ -184,6 +231,8 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
   }
   (void)steady;
   lastGood = snapshots.write(solver);
+  if (oc.checkpointSeconds > 0)
+    writeCheckpoint(checkpointPath, solver, snapshots.index(), nextSnapshot);
   summary.steps = solver.stepCount();
   summary.time = solver.time();
   summary.wallSeconds = progress.wallSeconds();

@@ -13,6 +13,7 @@ struct RunOptions {
   std::string outputDir;
   bool dryRun = false;
   std::string caseSource;  ///< case file name, for the log
+  std::string restartPath; ///< checkpoint to continue from (empty: start at t = 0)
 };
 
 struct RunSummary {

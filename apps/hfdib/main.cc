@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--dry-run", dryRun, "Check the case and print the setup; write nothing");
+  std::string restart;
+  run->add_option("--restart", restart, "Continue from a checkpoint (OUTDIR/checkpoint.bin)");
   run->add_option("--log", verbosity, "Verbosity: quiet, normal, debug")
       ->check(CLI::IsMember({"quiet", "normal", "debug"}));
 
@@ -73,6 +75,7 @@ int main(int argc, char** argv) {
     RunOptions options;
     options.caseSource = casePath;
     options.dryRun = dryRun;
+    options.restartPath = restart;
     options.outputDir =
         outDir.empty() ? "out/" + std::filesystem::path(casePath).stem().string() : outDir;
     runCase(params, options);

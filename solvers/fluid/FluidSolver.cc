@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <istream>
+#include <ostream>
 
 #include "engine/Errors.h"
 #include "engine/Log.h"
@@ -295,6 +297,70 @@ std::vector<double> FluidSolver::cellCentredVelocity(int a) const {
     out[c] = 0.5 * (u_[a][c] + (hi >= 0 ? u_[a][hi] : 0.0));
   });
   return out;
+}
+
+namespace {
+
+constexpr char kCheckpointMagic[8] = {'H', 'F', 'D', 'I', 'B', 'C', 'K', '1'};
+
+template <typename T>
+void writePod(std::ostream& out, const T& v) {
+  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <typename T>
+void readPod(std::istream& in, T& v) {
+  in.read(reinterpret_cast<char*>(&v), sizeof(T));
+}
+void writeArray(std::ostream& out, const std::vector<double>& v) {
+  out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(double)));
+}
+void readArray(std::istream& in, std::vector<double>& v) {
+  in.read(reinterpret_cast<char*>(v.data()), std::streamsize(v.size() * sizeof(double)));
+}
+
+}  // namespace
+
+void FluidSolver::saveState(std::ostream& out) const {
+  out.write(kCheckpointMagic, sizeof(kCheckpointMagic));
+  for (int a = 0; a < 3; ++a) writePod(out, int32_t(case_.cells[a]));
+  writePod(out, uint64_t(topo_->fluidCount()));
+  writePod(out, uint64_t(topo_->cellCount()));
+  writePod(out, time_);
+  writePod(out, dtPrev_);
+  writePod(out, int64_t(steps_));
+  for (int a = 0; a < 3; ++a) writeArray(out, u_[a]);
+  for (int a = 0; a < 3; ++a) writeArray(out, advPrev_[a]);
+  writeArray(out, p_);
+  writeArray(out, phi_);
+}
+
+void FluidSolver::loadState(std::istream& in, const std::string& source) {
+  char magic[8];
+  in.read(magic, sizeof(magic));
+  if (!in || std::string(magic, 8) != std::string(kCheckpointMagic, 8))
+    throw InputError(fmt::format("'{}' is not an HFDIB-VDB checkpoint", source));
+  int32_t cells[3];
+  uint64_t fluid = 0, allocated = 0;
+  for (auto& c : cells) readPod(in, c);
+  readPod(in, fluid);
+  readPod(in, allocated);
+  if (cells[0] != case_.cells[0] || cells[1] != case_.cells[1] || cells[2] != case_.cells[2] ||
+      fluid != topo_->fluidCount() || allocated != topo_->cellCount())
+    throw InputError(fmt::format(
+        "checkpoint '{}' was written for a grid of {} x {} x {} cells ({} fluid); this case has "
+        "{} x {} x {} ({} fluid)",
+        source, cells[0], cells[1], cells[2], fluid, case_.cells[0], case_.cells[1],
+        case_.cells[2], topo_->fluidCount()));
+  int64_t steps = 0;
+  readPod(in, time_);
+  readPod(in, dtPrev_);
+  readPod(in, steps);
+  steps_ = long(steps);
+  for (int a = 0; a < 3; ++a) readArray(in, u_[a]);
+  for (int a = 0; a < 3; ++a) readArray(in, advPrev_[a]);
+  readArray(in, p_);
+  readArray(in, phi_);
+  if (!in) throw InputError(fmt::format("checkpoint '{}' is truncated", source));
 }
 
 size_t FluidSolver::memoryBytes() const {

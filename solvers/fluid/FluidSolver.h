@@ -5,7 +5,9 @@
 // Timmermans et al. 1996): Adams-Bashforth 2 (variable step) for advection, Crank-Nicolson for
 // viscosity (implicit, so dt is set by advection), then a projection solved by MGPCG.
 // See docs/METHOD.md for the full algorithm.
+#include <iosfwd>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "solvers/fluid/FluidCase.h"
@@ -53,6 +55,11 @@ class FluidSolver {
   long stepCount() const { return steps_; }
   const PoissonMultigrid& pressureSolver() const { return *poisson_; }
   size_t memoryBytes() const;
+
+  /// Writes the full solver state (binary; restart is bitwise identical to an uninterrupted run).
+  void saveState(std::ostream& out) const;
+  /// Reads a state written by saveState for the same grid; throws InputError on a mismatch.
+  void loadState(std::istream& in, const std::string& source);
 
   /// Velocity component a at cell centres (average of the two faces), for output.
   std::vector<double> cellCentredVelocity(int a) const;

@@ -30,3 +30,15 @@ hfdib_app_test(nan_stops 3 "field '.*' became NaN/Inf|pressure solve|viscous sol
 add_test(NAME app_casefile_docs_current
   COMMAND bash -c "${PROJECT_SOURCE_DIR}/scripts/gen_casefile_docs.sh $<TARGET_FILE:hfdib> ${PROJECT_BINARY_DIR}/CASEFILE.generated.md && diff ${PROJECT_BINARY_DIR}/CASEFILE.generated.md ${PROJECT_SOURCE_DIR}/docs/CASEFILE.md && echo 'docs/CASEFILE.md is current'")
 set_tests_properties(app_casefile_docs_current PROPERTIES LABELS app)
+
+# Checkpoint and restart through the binary: 20 steps, then continue to 30 from the checkpoint.
+add_test(NAME app_restart COMMAND bash -c "set -e; rm -rf ${OUT}/restart; \
+  ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/restart; \
+  test -f ${OUT}/restart/checkpoint.bin; \
+  ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/restart --set time.max_steps=30 \
+    --restart ${OUT}/restart/checkpoint.bin 2>&1 | tee ${OUT}/restart.log; \
+  grep -q 'restarted from .* at step 20' ${OUT}/restart.log; grep -q 'done: 30 steps' ${OUT}/restart.log; \
+  test $(grep -c . ${OUT}/restart/series.csv) -eq 31")
+set_tests_properties(app_restart PROPERTIES LABELS app TIMEOUT 120)
+hfdib_app_test(restart_wrong_grid 2 "checkpoint .* was written for a grid of 16 x 16 x 8" run ${CASES}/tiny_cavity.toml -o @OUT@ --set domain.cells=[32,32,8] --set domain.size=[1,1,0.25] --restart ${OUT}/restart/checkpoint.bin)
+set_tests_properties(app_restart_wrong_grid PROPERTIES DEPENDS app_restart)
