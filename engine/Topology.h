@@ -155,20 +155,22 @@ inline void forEachCellInLeaf7(const BlockTopology& t, size_t leaf, const T* x, 
   const auto& nb = t.faceNeighbours()[leaf];
   const T* n[6];
   for (int f = 0; f < 6; ++f) n[f] = nb[f] >= 0 ? x + size_t(nb[f]) * kLeafCells : nullptr;
-  auto at = [](const T* blk, int off) { return blk ? blk[off] : T(0); };
+  static const T zeros[kLeafDim] = {};
+  // Row pointers (8 values along z) of the four lateral neighbours, and the centre row padded by
+  // its z neighbours: a branch-free inner loop the compiler can vectorise.
   for (int i = 0; i < kLeafDim; ++i)
     for (int j = 0; j < kLeafDim; ++j) {
       const int row = leafOffset(i, j, 0);
-      for (int k = 0; k < kLeafDim; ++k) {
-        const int o = row + k;
-        const T xm = i > 0 ? v[o - 64] : at(n[0], o + 448);
-        const T xp = i < 7 ? v[o + 64] : at(n[1], o - 448);
-        const T ym = j > 0 ? v[o - 8] : at(n[2], o + 56);
-        const T yp = j < 7 ? v[o + 8] : at(n[3], o - 56);
-        const T zm = k > 0 ? v[o - 1] : at(n[4], o + 7);
-        const T zp = k < 7 ? v[o + 1] : at(n[5], o - 7);
-        fn(base + o, v[o], xm, xp, ym, yp, zm, zp);
-      }
+      const T* xm = i > 0 ? v + row - 64 : (n[0] ? n[0] + row + 448 : zeros);
+      const T* xp = i < 7 ? v + row + 64 : (n[1] ? n[1] + row - 448 : zeros);
+      const T* ym = j > 0 ? v + row - 8 : (n[2] ? n[2] + row + 56 : zeros);
+      const T* yp = j < 7 ? v + row + 8 : (n[3] ? n[3] + row - 56 : zeros);
+      T line[kLeafDim + 2];
+      line[0] = n[4] ? n[4][row + 7] : T(0);
+      for (int k = 0; k < kLeafDim; ++k) line[k + 1] = v[row + k];
+      line[kLeafDim + 1] = n[5] ? n[5][row] : T(0);
+      for (int k = 0; k < kLeafDim; ++k)
+        fn(base + row + k, line[k + 1], xm[k], xp[k], ym[k], yp[k], line[k], line[k + 2]);
     }
 }
 

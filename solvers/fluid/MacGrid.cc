@@ -201,23 +201,34 @@ void MacGrid::advection(const FaceField& u, FaceField& out) const {
       }
       return vel * phi;
     };
-    for (int x = 0; x < kLeafDim; ++x)
-      for (int y = 0; y < kLeafDim; ++y)
-        for (int z = 0; z < kLeafDim; ++z) {
-          const size_t c = leaf * kLeafCells + leafOffset(x, y, z);
-          const int p = ((x + R) * s + (y + R)) * s + (z + R);
-          const Coord3 g{o[0] + x, o[1] + y, o[2] + z};
-          for (int a = 0; a < 3; ++a) {
-            if (kind_[a][c] != kUnknown) {
-              out[a][c] = 0;
-              continue;
+    // Each flux is computed once, at the positions p with local coordinate -1..7 along b (the
+    // flux between faces p and p + e_b), then differenced: N_a = sum_b (F(p) - F(p - e_b)) / h.
+    thread_local std::vector<double> flx, acc;
+    flx.resize(size_t(s) * s * s);
+    acc.resize(kLeafCells);
+    for (int a = 0; a < 3; ++a) {
+      std::fill(acc.begin(), acc.end(), 0.0);
+      for (int b = 0; b < 3; ++b) {
+        int lo[3] = {0, 0, 0};
+        lo[b] = -1;
+        for (int x = lo[0]; x < kLeafDim; ++x)
+          for (int y = lo[1]; y < kLeafDim; ++y)
+            for (int z = lo[2]; z < kLeafDim; ++z) {
+              const int p = ((x + R) * s + (y + R)) * s + (z + R);
+              flx[p] = flux(a, b, p, Coord3{o[0] + x, o[1] + y, o[2] + z});
             }
-            double sum = 0;
-            for (int b = 0; b < 3; ++b)
-              sum += flux(a, b, p, g) - flux(a, b, p - stride[b], shifted(g, b, -1));
-            out[a][c] = sum * invH;
-          }
-        }
+        for (int x = 0; x < kLeafDim; ++x)
+          for (int y = 0; y < kLeafDim; ++y)
+            for (int z = 0; z < kLeafDim; ++z) {
+              const int p = ((x + R) * s + (y + R)) * s + (z + R);
+              acc[leafOffset(x, y, z)] += flx[p] - flx[p - stride[b]];
+            }
+      }
+      for (int off = 0; off < kLeafCells; ++off) {
+        const size_t c = leaf * kLeafCells + off;
+        out[a][c] = kind_[a][c] == kUnknown ? acc[off] * invH : 0.0;
+      }
+    }
   });
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "tests/support/ValidationSummary.h"
 #include "tests/validation/FluidHarness.h"
@@ -51,6 +52,11 @@ PoiseuilleResult run(int n) {
 
 TEST(Poiseuille, SecondOrderConvergence) {
   const PoiseuilleResult a = run(8), b = run(16), c = run(32);
+  {
+    std::ofstream csv(validationDir("poiseuille") + "/convergence.csv");
+    csv << "cells_across,max_error_over_umax\n8," << a.maxError << "\n16," << b.maxError
+        << "\n32," << c.maxError << "\n";
+  }
   const double order = std::log2(b.maxError / c.maxError);
   const double div = std::max({a.maxDivergenceScaled, b.maxDivergenceScaled, c.maxDivergenceScaled});
   // Second-order scheme: the issue asks for an observed order >= 1.9.

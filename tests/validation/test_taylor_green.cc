@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "tests/support/ValidationSummary.h"
 #include "tests/validation/FluidHarness.h"
@@ -76,6 +77,11 @@ TEST_P(TaylorGreen, SpaceTimeOrder) {
     keErr = std::abs(s->kineticEnergy() / ke0 - std::exp(-4 * kNu * kEnd));
     std::printf("taylor-green %s N=%d: max error %.4e, KE ratio error %.3e, %ld steps, %.2f s\n",
                 scheme.c_str(), n, err[m], keErr, r.steps, r.wallSeconds);
+  }
+  {
+    std::ofstream csv(validationDir("taylor_green") + "/convergence_" + scheme + ".csv");
+    csv << "n,max_error_over_U\n";
+    for (int m = 0; m < 3; ++m) csv << (16 << m) << "," << err[m] << "\n";
   }
   const double order = std::log2(err[1] / err[2]);
   recordValidation("taylor_green_" + scheme, "space_time_order_32_64", order, 2.0, 0.1, "-",
