@@ -1,6 +1,7 @@
 // Fluid step benchmark: lid-driven cavity in a box, or the same box with the fluid restricted to
 // the inscribed sphere (a sparse region). Prints one table row: case, cells, threads, seconds per
-// step (median), ns per cell per step, pressure iterations per step, peak memory.
+// step (median), ns per fluid cell per step, pressure and viscous iterations per step, the split
+// advection / viscous / pressure (% of the step), peak memory, solver bytes per fluid cell.
 //
 //   bench_fluid_step CASE N THREADS [STEPS]   CASE = cavity | sphere
 #include <sys/resource.h>
@@ -66,9 +67,9 @@ int main(int argc, char** argv) {
   getrusage(RUSAGE_SELF, &ru);
   const double peakMiB = double(ru.ru_maxrss) / 1024.0;
   const double cells = double(s.topology().fluidCount());
-  std::printf("| %s | %d^3 | %.0f | %d | %.4f | %.1f | %.1f | %.1f | %.0f/%.0f/%.0f | %.0f | %.0f | "
+  std::printf("| %s | %d^3 | %.0f | %.2f | %d | %.4f | %.1f | %.1f | %.1f | %.0f/%.0f/%.0f | %.0f | %.0f | "
               "%.2f |\n",
-              name.c_str(), n, cells, threads, median, 1e9 * median / cells, iters / steps,
+              name.c_str(), n, cells, cells / double(s.topology().cellCount()), threads, median, 1e9 * median / cells, iters / steps,
               visc / steps, 100 * tAdv / tTot, 100 * tVisc / tTot, 100 * tPres / tTot, peakMiB,
               double(s.memoryBytes()) / cells, setup);
   return 0;

@@ -94,6 +94,7 @@ MacGrid::MacGrid(std::shared_ptr<const BlockTopology> topo,
   (void)cells;
   t.halo(1);
   t.halo(2);
+  buildWallStencils();
 }
 
 FaceField MacGrid::makeFaceField() const {
@@ -300,39 +301,48 @@ void MacGrid::subtractGradient(const std::vector<double>& phi, double scale, Fac
     });
 }
 
-Vec3d MacGrid::wallShearStress(const FaceField& u, int face, double viscosity) const {
-  Vec3d tau{0, 0, 0};
-  const BoundaryFace& bf = faces_[face];
-  if (bf.type != BoundaryType::Wall) return tau;
+void MacGrid::buildWallStencils() {
+  // For each wall face of the box: the wall-adjacent velocity faces of each tangential component,
+  // each weighted by the share of wall area it represents (1/2 from each of the two cells whose
+  // boundary it is), and the number of wall cells (the wall area in h^2).
   const BlockTopology& t = *topo_;
-  const int b = face / 2;
-  const int side = (face % 2) ? 1 : -1;
-  const int layer = side > 0 ? t.cells()[b] - 1 : 0;
-  const double hh = t.voxelSize();
-  double wallCells = 0;
-  for (size_t c = 0; c < t.cellCount(); ++c) {
-    if (!t.isFluid(int64_t(c))) continue;
-    const Coord3 g = t.cellCoord(int64_t(c));
-    if (g[b] != layer) continue;
-    wallCells += 1;
-    for (int a = 0; a < 3; ++a) {
-      if (a == b) continue;
-      // Both faces of comp a bounding this cell; faces shared with a neighbour count half.
-      for (int up = 0; up < 2; ++up) {
-        const Coord3 fg = shifted(g, a, up);
-        const int64_t f = t.cellIndex(fg[0], fg[1], fg[2]);
-        if (f < 0 || kind_[a][f] == kInactive) continue;
-        const double weight = 0.5;
-        // The scheme's own wall flux (ghost 2 u_w - u half a cell beyond): du/dn = 2 (u1 - u_w) / h.
-        // It is what the discrete momentum balance uses, so the wall stress balances the body
-        // force and the momentum flux exactly (a one-sided higher-order gradient does not).
-        const double dudn = 2 * (u[a][f] - bf.velocity[a]) / hh;
-        tau[a] += weight * viscosity * dudn;
+  for (int face = 0; face < 6; ++face) {
+    auto& w = walls_[face];
+    if (faces_[face].type != BoundaryType::Wall) continue;
+    const int b = face / 2;
+    const int layer = (face % 2) ? t.cells()[b] - 1 : 0;
+    for (size_t c = 0; c < t.cellCount(); ++c) {
+      if (!t.isFluid(int64_t(c))) continue;
+      const Coord3 g = t.cellCoord(int64_t(c));
+      if (g[b] != layer) continue;
+      w.cells += 1;
+      for (int a = 0; a < 3; ++a) {
+        if (a == b) continue;
+        for (int up = 0; up < 2; ++up) {
+          const Coord3 fg = shifted(g, a, up);
+          const int64_t f = t.cellIndex(fg[0], fg[1], fg[2]);
+          if (f >= 0 && kind_[a][f] != kInactive) w.faces[a].push_back(f);
+        }
       }
     }
   }
-  if (wallCells > 0)
-    for (auto& v : tau) v /= wallCells;
+}
+
+Vec3d MacGrid::wallShearStress(const FaceField& u, int face, double viscosity) const {
+  Vec3d tau{0, 0, 0};
+  const WallStencil& w = walls_[face];
+  if (w.cells == 0) return tau;
+  const double uWall[3] = {faces_[face].velocity[0], faces_[face].velocity[1],
+                           faces_[face].velocity[2]};
+  const double h = topo_->voxelSize();
+  for (int a = 0; a < 3; ++a) {
+    // The scheme's own wall flux (ghost 2 u_w - u half a cell beyond): du/dn = 2 (u1 - u_w) / h.
+    // It is what the discrete momentum balance uses, so the wall stress balances the body force
+    // and the momentum flux exactly (a one-sided higher-order gradient does not).
+    double sum = 0;
+    for (int64_t f : w.faces[a]) sum += 0.5 * 2 * (u[a][f] - uWall[a]) / h;
+    tau[a] = viscosity * sum / double(w.cells);
+  }
   return tau;
 }
 

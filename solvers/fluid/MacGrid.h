@@ -80,6 +80,12 @@ class MacGrid {
   std::array<std::vector<std::pair<int64_t, double>>, 3> lapWall_;     // 2 * sum of wall velocity
   std::array<std::vector<std::pair<int64_t, double>>, 3> fixedValue_;  // prescribed face values
   std::array<std::vector<std::pair<int64_t, int64_t>>, 3> outletSrc_;  // outlet face, inner face
+  struct WallStencil {
+    std::array<std::vector<int64_t>, 3> faces;  // wall-adjacent faces per component
+    size_t cells = 0;                            // wall area in cells
+  };
+  std::array<WallStencil, 6> walls_;
+  void buildWallStencils();
 };
 
 }  // namespace hfdib
