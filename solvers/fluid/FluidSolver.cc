@@ -102,31 +102,34 @@ int FluidSolver::solveViscous(double a, const FaceField& rhs, FaceField& x) {
   const double h = topo_->voxelSize();
   const double k = a / (h * h);
   FaceField& r = rhs_;  // overwritten: rhs is consumed
-  FaceField& z = work_;
   FaceField& pdir = cgDirection_;
   FaceField& q = cgProduct_;
   for (int c = 0; c < 3; ++c) std::fill(x[c].begin(), x[c].end(), 0.0);
   if (&r != &rhs) r = rhs;
   const double bNorm = std::sqrt(faceDot(r, r));
   if (bNorm == 0) return 0;
-  auto precondDot = [&]() {  // z = D^-1 r, returns r . z
+  // Jacobi preconditioner z = D^-1 r is never stored: rz = sum r^2 / d, then p = r / d + beta p.
+  auto precondDot = [&]() {
     double rz = 0;
     for (int c = 0; c < 3; ++c) {
       const auto& d = mac_.laplacianDiagonal(c);
-      auto& zc = z[c];
       const auto& rc = r[c];
-      rz += deterministicSum(rc.size(), [&](size_t i) {
-        zc[i] = rc[i] / (1.0 + k * d[i]);
-        return rc[i] * zc[i];
-      });
+      rz += deterministicSum(rc.size(), [&](size_t i) { return rc[i] * rc[i] / (1.0 + k * d[i]); });
     }
     return rz;
   };
+  auto updateDirection = [&](double beta) {
+    for (int c = 0; c < 3; ++c) {
+      const auto& d = mac_.laplacianDiagonal(c);
+      const auto& rc = r[c];
+      auto& pc = pdir[c];
+      forEachIndex(pc.size(), [&](size_t i) { pc[i] = rc[i] / (1.0 + k * d[i]) + beta * pc[i]; });
+    }
+  };
   double rz = precondDot();
-  for (int c = 0; c < 3; ++c) pdir[c] = z[c];
+  updateDirection(0.0);
   for (int it = 1; it <= case_.momentumMaxIterations; ++it) {
-    mac_.helmholtz(pdir, k, q);
-    const double alpha = rz / faceDot(pdir, q);
+    const double alpha = rz / mac_.helmholtz(pdir, k, q);
     double rr = 0;
     for (int c = 0; c < 3; ++c) {
       auto &xc = x[c], &rc = r[c];
@@ -143,10 +146,8 @@ int FluidSolver::solveViscous(double a, const FaceField& rhs, FaceField& x) {
           fmt::format("step {}: field 'velocity' became NaN/Inf in the viscous solve", steps_ + 1));
     if (rNorm <= case_.momentumTolerance * bNorm) return it;
     const double rzNew = precondDot();
-    const double beta = rzNew / rz;
+    updateDirection(rzNew / rz);
     rz = rzNew;
-    for (int c = 0; c < 3; ++c)
-      forEachIndex(x[c].size(), [&](size_t i) { pdir[c][i] = z[c][i] + beta * pdir[c][i]; });
   }
   throw SimulationError(fmt::format(
       "step {}: viscous solve did not reach momentum.tolerance = {} in momentum.max_iterations = "

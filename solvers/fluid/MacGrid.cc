@@ -141,22 +141,30 @@ void MacGrid::laplacian(const FaceField& u, FaceField& out, bool withWalls) cons
   }
 }
 
-void MacGrid::helmholtz(const FaceField& in, double k, FaceField& out) const {
+double MacGrid::helmholtz(const FaceField& in, double k, FaceField& out) const {
   const BlockTopology& t = *topo_;
+  std::vector<double> partial(t.leafCount() * 3, 0.0);  // per leaf and component: in . out
   for (int a = 0; a < 3; ++a) {
     const auto& diag = lapDiag_[a];
     const auto& kind = kind_[a];
     auto& o = out[a];
     forEachLeaf(t.leafCount(), [&](size_t leaf) {
+      double sum = 0;
       forEachCellInLeaf7(t, leaf, in[a].data(),
                          [&](size_t c, double v, double xm, double xp, double ym, double yp,
                              double zm, double zp) {
                            const double lap =
                                (xm + xp) + (ym + yp) + (zm + zp) - double(diag[c]) * v;
-                           o[c] = kind[c] == kUnknown ? v - k * lap : 0.0;
+                           const double r = kind[c] == kUnknown ? v - k * lap : 0.0;
+                           o[c] = r;
+                           sum += v * r;
                          });
+      partial[leaf * 3 + a] = sum;
     });
   }
+  double total = 0;  // fixed order: deterministic for any thread count
+  for (double p : partial) total += p;
+  return total;
 }
 
 void MacGrid::advection(const FaceField& u, FaceField& out) const {

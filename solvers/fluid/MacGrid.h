@@ -43,8 +43,9 @@ class MacGrid {
   /// ghost terms; without them the operator is the homogeneous one (for solution increments).
   void laplacian(const FaceField& u, FaceField& out, bool withWalls) const;
   /// out = in - k * h^2 Laplacian_hom(in) on unknown faces (0 elsewhere): the Crank-Nicolson
-  /// Helmholtz operator for velocity increments, with k = nu dt / (2 h^2).
-  void helmholtz(const FaceField& in, double k, FaceField& out) const;
+  /// Helmholtz operator for velocity increments, with k = nu dt / (2 h^2). Returns in . out
+  /// (fused: the CG step needs it), summed in a fixed order.
+  double helmholtz(const FaceField& in, double k, FaceField& out) const;
   /// Diagonal of -h^2 * Laplacian at each unknown face (for Jacobi preconditioning).
   const std::vector<uint8_t>& laplacianDiagonal(int a) const { return lapDiag_[a]; }
 

@@ -201,10 +201,29 @@ void forEachCellStencil(const BlockTopology& t, const std::vector<T>& x, Kernel&
 }  // namespace
 
 void PoissonMultigrid::apply(const std::vector<double>& x, std::vector<double>& y) const {
+  applyDot(x, y);
+}
+
+double PoissonMultigrid::applyDot(const std::vector<double>& x, std::vector<double>& y) const {
   const Level& L = *levels_[0];
-  forEachCellStencil(*L.topo, x, [&](size_t c, double centre, double sum) {
-    y[c] = L.diag[c] > 0 ? double(L.diag[c]) * centre - sum : 0.0;
+  const BlockTopology& t = *L.topo;
+  std::vector<double> partial(t.leafCount(), 0.0);
+  forEachLeaf(t.leafCount(), [&](size_t leaf) {
+    double dotSum = 0;
+    forEachCellInLeaf7(t, leaf, x.data(),
+                       [&](size_t c, double centre, double xm, double xp, double ym, double yp,
+                           double zm, double zp) {
+                         const double v = L.diag[c] > 0 ? double(L.diag[c]) * centre -
+                                                              ((xm + xp) + (ym + yp) + (zm + zp))
+                                                        : 0.0;
+                         y[c] = v;
+                         dotSum += centre * v;
+                       });
+    partial[leaf] = dotSum;
   });
+  double total = 0;  // fixed order: deterministic for any thread count
+  for (double p : partial) total += p;
+  return total;
 }
 
 void PoissonMultigrid::smooth(int l, int sweeps, bool zeroGuess) {
@@ -332,15 +351,12 @@ void PoissonMultigrid::removeMean(std::vector<double>& v) const {
 
 void PoissonMultigrid::precondition(const std::vector<double>& r, std::vector<double>& z) {
   double mean = 0;
-  preconditionDot(r, z, mean);
-  if (singular_)
-    forEachIndex(z.size(), [&](size_t c) {
-      if (levels_[0]->diag[c] > 0) z[c] -= mean;
-    });
+  preconditionDot(r, mean);
+  const Level& L = *levels_[0];
+  forEachIndex(z.size(), [&](size_t c) { z[c] = L.diag[c] > 0 ? double(L.x[c]) - mean : 0.0; });
 }
 
-double PoissonMultigrid::preconditionDot(const std::vector<double>& r, std::vector<double>& z,
-                                         double& mean) {
+double PoissonMultigrid::preconditionDot(const std::vector<double>& r, double& mean) {
   Level& L = *levels_[0];
   // b = r in single precision, fused with the first (zero-guess) Jacobi sweep.
   forEachIndex(r.size(), [&](size_t c) {
@@ -349,24 +365,31 @@ double PoissonMultigrid::preconditionDot(const std::vector<double>& r, std::vect
     L.x[c] = L.diag[c] > 0 ? float(kJacobiWeight) * b / L.diag[c] : 0.f;
   });
   vcycle(0, true);
-  // z = x, with sum(z), sum(r) and r . z in the same pass. For a closed domain the returned
-  // r . z is that of the mean-free z - mean (the caller subtracts the mean when it uses z).
+  // z = M r stays in the level's float x. sum(z), sum(r) and r . z in one pass; for a closed
+  // domain the returned r . z is that of the mean-free z - mean (the caller subtracts the mean).
   using Sums = std::array<double, 3>;
   const Sums sums = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<size_t>(0, r.size(), 4096), Sums{0, 0, 0},
       [&](const tbb::blocked_range<size_t>& range, Sums acc) {
         for (size_t c = range.begin(); c != range.end(); ++c) {
-          z[c] = double(L.x[c]);
           if (L.diag[c] <= 0) continue;
-          acc[0] += z[c];
+          const double z = double(L.x[c]);
+          acc[0] += z;
           acc[1] += r[c];
-          acc[2] += r[c] * z[c];
+          acc[2] += r[c] * z;
         }
         return acc;
       },
       [](const Sums& x, const Sums& y) { return Sums{x[0] + y[0], x[1] + y[1], x[2] + y[2]}; });
   mean = singular_ ? sums[0] / double(L.topo->fluidCount()) : 0.0;
   return sums[2] - mean * sums[1];
+}
+
+void PoissonMultigrid::updateDirection(double mean, double beta) {
+  const Level& L = *levels_[0];
+  forEachIndex(p_.size(), [&](size_t c) {
+    p_[c] = L.diag[c] > 0 ? (double(L.x[c]) - mean) + beta * p_[c] : 0.0;
+  });
 }
 
 PoissonSolveStats PoissonMultigrid::solve(const std::vector<double>& bIn, std::vector<double>& x,
@@ -391,11 +414,10 @@ PoissonSolveStats PoissonMultigrid::solve(const std::vector<double>& bIn, std::v
     return stats;
   }
   double mean = 0;
-  double rz = preconditionDot(r_, z_, mean);
-  forEachIndex(n, [&](size_t c) { p_[c] = L.diag[c] > 0 ? z_[c] - mean : 0.0; });
+  double rz = preconditionDot(r_, mean);
+  updateDirection(mean, 0.0);
   for (int it = 1; it <= maxIterations; ++it) {
-    apply(p_, q_);
-    const double alpha = rz / dot(p_, q_);
+    const double alpha = rz / applyDot(p_, q_);
     rNorm = std::sqrt(deterministicSum(n, [&](size_t c) {
       x[c] += alpha * p_[c];
       r_[c] -= alpha * q_[c];
@@ -408,12 +430,9 @@ PoissonSolveStats PoissonMultigrid::solve(const std::vector<double>& bIn, std::v
       stats.converged = true;
       break;
     }
-    const double rzNew = preconditionDot(r_, z_, mean);
-    const double beta = rzNew / rz;
+    const double rzNew = preconditionDot(r_, mean);
+    updateDirection(mean, rzNew / rz);
     rz = rzNew;
-    forEachIndex(n, [&](size_t c) {
-      p_[c] = L.diag[c] > 0 ? (z_[c] - mean) + beta * p_[c] : 0.0;
-    });
   }
   if (singular_) removeMean(x);
   return stats;

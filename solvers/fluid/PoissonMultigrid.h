@@ -39,6 +39,8 @@ class PoissonMultigrid {
 
   /// y = A x on the finest level.
   void apply(const std::vector<double>& x, std::vector<double>& y) const;
+  /// y = A x and returns x . y (fused for the CG step).
+  double applyDot(const std::vector<double>& x, std::vector<double>& y) const;
   /// z = M^-1 r: one V-cycle from a zero guess.
   void precondition(const std::vector<double>& r, std::vector<double>& z);
 
@@ -51,7 +53,8 @@ class PoissonMultigrid {
   struct Level;
   struct CoarseSolver;
   void vcycle(int l, bool firstSweepDone);
-  double preconditionDot(const std::vector<double>& r, std::vector<double>& z, double& mean);
+  double preconditionDot(const std::vector<double>& r, double& mean);
+  void updateDirection(double mean, double beta);
   void smooth(int l, int sweeps, bool zeroGuess);
   void residual(int l);
   void restrictResidual(int l);
