@@ -96,6 +96,98 @@ void readCheckpoint(const std::string& path, FluidSolver& solver, int& snapshotI
   if (!in) throw InputError(fmt::format("checkpoint '{}' is truncated", path));
 }
 
+void prepareRunFolder(const ParameterSet& params, const RunOptions& options) {
+  const std::string& dir = options.outputDir;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(fmt::format("cannot create output folder '{}': {}", dir, ec.message()));
+  writeFileAtomic(dir + "/case.resolved.toml",
+                  fmt::format("# resolved case of {} (HFDIB-VDB {})\n{}", options.caseSource,
+                              HFDIB_VERSION, params.toToml(false)));
+  writeFileAtomic(dir + "/version.txt", std::string(HFDIB_VERSION) + "\n");
+  attachLogFile(dir + "/run.log");
+  logger().info("output folder {}", dir);
+}
+
+/// series.csv: the step diagnostics plus the mean wall shear stress of every wall face.
+class SeriesWriter {
+ public:
+  SeriesWriter(const std::string& path, const FluidCase& fc, bool append) {
+    std::vector<std::string> cols = {"step", "time", "dt", "cfl", "kinetic_energy",
+                                     "max_divergence", "divergence_h_over_U",
+                                     "pressure_iterations", "pressure_residual",
+                                     "viscous_iterations"};
+    for (int f = 0; f < 6; ++f) {
+      if (fc.faces[f].type != BoundaryType::Wall) continue;
+      wallFaces_.push_back(f);
+      for (int a = 0; a < 3; ++a)
+        if (a != f / 2) cols.push_back(fmt::format("tau_{}_{}", kFaceNames[f], "xyz"[a]));
+    }
+    csv_ = CsvSeries(path, cols, append);
+  }
+  void append(const FluidSolver& s, double dt, double cfl, double U) {
+    const StepStats& st = s.lastStep();
+    const double h = s.topology().voxelSize();
+    std::vector<double> row = {double(s.stepCount()), s.time(), dt, cfl, s.kineticEnergy(),
+                               st.maxDivergence, st.maxDivergence * h / U,
+                               double(st.pressureIterations), st.pressureResidual,
+                               double(st.momentumIterations)};
+    for (int f : wallFaces_) {
+      const Vec3d tau = s.wallShearStress(f);
+      for (int a = 0; a < 3; ++a)
+        if (a != f / 2) row.push_back(tau[a]);
+    }
+    csv_.append(row);
+  }
+
+ private:
+  CsvSeries csv_;
+  std::vector<int> wallFaces_;
+};
+
+/// Steadiness max|u(n+1) - u(n)| h / (dt U^2), measured against the previous step's velocity.
+class SteadyMonitor {
+ public:
+  explicit SteadyMonitor(const FluidSolver& s) : previous_(s.velocity()) {}
+  double update(const FluidSolver& s, double dt, double U) {
+    double change = 0;
+    for (int a = 0; a < 3; ++a)
+      change = std::max(change, parallelMax(previous_[a].size(), [&](size_t c) {
+                          return std::abs(s.velocity()[a][c] - previous_[a][c]);
+                        }));
+    previous_ = s.velocity();
+    return change / dt * s.topology().voxelSize() / (U * U);
+  }
+
+ private:
+  FaceField previous_;
+};
+
+double chooseTimeStep(const FluidSolver& s, const TimeControl& tc) {
+  const double remaining = tc.endTime - s.time();
+  double dt = tc.dtFixed > 0 ? tc.dtFixed : s.stableTimeStep(tc.cfl, tc.diffusionMax);
+  dt = std::min({dt, tc.dtMax, remaining});
+  if (!std::isfinite(dt)) dt = std::min(tc.dtMax, remaining);
+  return dt;
+}
+
+/// One step; a NaN/Inf or a failed solve stops the run naming the step, field and last output.
+void stepChecked(FluidSolver& s, double dt, const std::string& lastGood) {
+  try {
+    s.step(dt);
+  } catch (const SimulationError& e) {
+    throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "
+                                      "Reduce time.cfl or time.dt_fixed.",
+                                      e.what(), s.time(), lastGood));
+  }
+  std::string badField;
+  if (!s.finite(&badField))
+    throw SimulationError(fmt::format(
+        "step {} (t = {:.6g} s): field '{}' became NaN/Inf; stopping. Last good snapshot: {}. "
+        "Reduce time.cfl or time.dt_fixed.",
+        s.stepCount(), s.time(), badField, lastGood));
+}
+
 }  // namespace
 
 RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
@@ -108,9 +200,10 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
   logger().info("HFDIB-VDB {} | case {}", HFDIB_VERSION, options.caseSource);
   FluidSolver solver(fc);
   const BlockTopology& topo = solver.topology();
+  const bool restarted = !options.restartPath.empty();
   int restartSnapshot = 0;
   double restartNext = 0;
-  if (!options.restartPath.empty()) {
+  if (restarted) {
     readCheckpoint(options.restartPath, solver, restartSnapshot, restartNext);
     logger().info("restarted from {} at step {}, t = {:.6g} s", options.restartPath,
                   solver.stepCount(), solver.time());
@@ -124,82 +217,31 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
                 double(solver.memoryBytes()) / double(topo.fluidCount()));
   if (options.dryRun) {
     logger().info("dry run: case is valid; first time step would be {:.4g} s",
-                  tc.dtFixed > 0 ? tc.dtFixed : solver.stableTimeStep(tc.cfl, tc.diffusionMax));
+                  chooseTimeStep(solver, tc));
     return summary;
   }
 
   const std::string& dir = options.outputDir;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw IoError(fmt::format("cannot create output folder '{}': {}", dir, ec.message()));
-  writeFileAtomic(dir + "/case.resolved.toml",
-                  fmt::format("# resolved case of {} (HFDIB-VDB {})\n{}", options.caseSource,
-                              HFDIB_VERSION, params.toToml(false)));
-  writeFileAtomic(dir + "/version.txt", std::string(HFDIB_VERSION) + "\n");
-  attachLogFile(dir + "/run.log");
-  logger().info("output folder {}", dir);
-
-  std::vector<std::string> cols = {"step", "time", "dt", "cfl", "kinetic_energy",
-                                   "max_divergence", "divergence_h_over_U", "pressure_iterations",
-                                   "pressure_residual", "viscous_iterations"};
-  std::vector<int> wallFaces;
-  for (int f = 0; f < 6; ++f) {
-    if (fc.faces[f].type != BoundaryType::Wall) continue;
-    wallFaces.push_back(f);
-    for (int a = 0; a < 3; ++a)
-      if (a != f / 2) cols.push_back(fmt::format("tau_{}_{}", kFaceNames[f], "xyz"[a]));
-  }
-  const bool restarted = !options.restartPath.empty();
-  CsvSeries series(dir + "/series.csv", cols, restarted);
+  prepareRunFolder(params, options);
+  SeriesWriter series(dir + "/series.csv", fc, restarted);
   SnapshotWriter snapshots(dir, oc);
   if (restarted) snapshots.index() = restartSnapshot;
   ProgressReporter progress(tc.endTime);
-
-  std::optional<FaceField> previous;
-  if (tc.steadyTolerance > 0) previous = solver.velocity();
-  double nextSnapshot = oc.fieldsInterval > 0 ? oc.fieldsInterval : 1e300;
-  if (restarted) nextSnapshot = restartNext;
+  std::optional<SteadyMonitor> steady;
+  if (tc.steadyTolerance > 0) steady.emplace(solver);
+  double nextSnapshot = restarted ? restartNext : (oc.fieldsInterval > 0 ? oc.fieldsInterval : 1e300);
   const std::string checkpointPath = dir + "/checkpoint.bin";
   auto lastCheckpoint = std::chrono::steady_clock::now();
   std::string lastGood = "none";
   const double h = fc.voxelSize;
-  bool steady = false;
-  while (true) {
-    if (tc.maxSteps > 0 && solver.stepCount() >= tc.maxSteps) break;
-    const double remaining = tc.endTime - solver.time();
-    if (remaining <= 1e-12 * std::max(1.0, tc.endTime)) break;
-    double dt = tc.dtFixed > 0 ? tc.dtFixed : solver.stableTimeStep(tc.cfl, tc.diffusionMax);
-    dt = std::min({dt, tc.dtMax, remaining});
-    if (!std::isfinite(dt)) dt = std::min(tc.dtMax, remaining);
+  while (!(tc.maxSteps > 0 && solver.stepCount() >= tc.maxSteps) &&
+         tc.endTime - solver.time() > 1e-12 * std::max(1.0, tc.endTime)) {
+    const double dt = chooseTimeStep(solver, tc);
     const double cfl = solver.cflNumber(dt);
-    const StepStats& st = [&]() -> const StepStats& {
-      try {
-        return solver.step(dt);
-      } catch (const SimulationError& e) {
-        throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "
-                                          "Reduce time.cfl or time.dt_fixed.",
-                                          e.what(), solver.time(), lastGood));
-      }
-    }();
-    std::string badField;
-    if (!solver.finite(&badField))
-      throw SimulationError(fmt::format(
-          "step {} (t = {:.6g} s): field '{}' became NaN/Inf; stopping. Last good snapshot: {}. "
-          "Reduce time.cfl or time.dt_fixed.",
-          solver.stepCount(), solver.time(), badField, lastGood));
+    stepChecked(solver, dt, lastGood);
+    const StepStats& st = solver.lastStep();
     const double U = referenceSpeed(fc, solver);
-    if (solver.stepCount() % oc.seriesEvery == 0) {
-      std::vector<double> row = {double(solver.stepCount()), solver.time(), dt, cfl,
-                                 solver.kineticEnergy(), st.maxDivergence,
-                                 st.maxDivergence * h / U, double(st.pressureIterations),
-                                 st.pressureResidual, double(st.momentumIterations)};
-      for (int f : wallFaces) {
-        const Vec3d tau = solver.wallShearStress(f);
-        for (int a = 0; a < 3; ++a)
-          if (a != f / 2) row.push_back(tau[a]);
-      }
-      series.append(row);
-    }
+    if (solver.stepCount() % oc.seriesEvery == 0) series.append(solver, dt, cfl, U);
     if (solver.stepCount() % oc.progressEvery == 0)
       progress.report(solver.stepCount(), solver.time(), dt, cfl, st.maxDivergence * h / U,
                       st.pressureIterations);
@@ -214,22 +256,12 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
       lastCheckpoint = std::chrono::steady_clock::now();
       logger().info("checkpoint written at step {} ({})", solver.stepCount(), checkpointPath);
     }
-    if (previous) {
-      double change = 0;
-      for (int a = 0; a < 3; ++a)
-        change = std::max(change, parallelMax(previous->at(a).size(), [&](size_t c) {
-                            return std::abs(solver.velocity()[a][c] - (*previous)[a][c]);
-                          }));
-      *previous = solver.velocity();
-      if (change / dt * h / (U * U) < tc.steadyTolerance) {
-        logger().info("steady state reached at step {} (t = {:.6g} s)", solver.stepCount(),
-                      solver.time());
-        steady = true;
-        break;
-      }
+    if (steady && steady->update(solver, dt, U) < tc.steadyTolerance) {
+      logger().info("steady state reached at step {} (t = {:.6g} s)", solver.stepCount(),
+                    solver.time());
+      break;
     }
   }
-  (void)steady;
   lastGood = snapshots.write(solver);
   if (oc.checkpointSeconds > 0)
     writeCheckpoint(checkpointPath, solver, snapshots.index(), nextSnapshot);
