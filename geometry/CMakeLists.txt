@@ -1,3 +1,25 @@
-# hfdib_geometry: level-set shapes, meshes, CT import, mass properties (issue 3).
-add_library(hfdib_geometry INTERFACE)
-target_link_libraries(hfdib_geometry INTERFACE hfdib_engine)
+# hfdib_geometry: level-set shapes, meshes, mass properties, surface sampling, overlaps (issue 3).
+# OpenVDB stays PRIVATE (headers of the library are free of it except VdbAccess.h); CGAL lives in
+# the static target hfdib_geometry_cgal (MeshImport.cc only, ~1-2 min and ~2 GB to compile), linked
+# PRIVATE so that its -frounding-math does not reach other targets.
+find_package(CGAL REQUIRED)
+find_package(TIFF REQUIRED)
+add_library(hfdib_geometry_cgal STATIC MeshImport.cc)
+target_include_directories(hfdib_geometry_cgal PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hfdib_geometry_cgal PRIVATE CGAL::CGAL Eigen3::Eigen fmt::fmt)
+
+add_library(hfdib_geometry
+  LevelSet.cc
+  ShapeDistance.cc
+  Shapes.cc
+  MassProperties.cc
+  SurfaceSampling.cc
+  Overlap.cc
+  TriangleMesh.cc
+  BodyFrame.cc
+  CtImport.cc
+)
+target_include_directories(hfdib_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hfdib_geometry
+  PUBLIC hfdib_engine Eigen3::Eigen
+  PRIVATE hfdib_geometry_cgal OpenVDB::openvdb TBB::tbb TIFF::TIFF fmt::fmt)

@@ -28,6 +28,7 @@ function(hfdib_add_test)
 endfunction()
 
 add_subdirectory(engine)
+add_subdirectory(geometry)
 add_subdirectory(solvers)
 add_subdirectory(app)
 add_subdirectory(validation)

@@ -256,7 +256,8 @@ double FluidSolver::kineticEnergy() const {
 }
 
 double FluidSolver::maxDivergence() const {
-  std::vector<double> div(topo_->cellCount());
+  std::vector<double>& div = divScratch_;
+  div.resize(topo_->cellCount());
   mac_.divergence(u_, div);
   return parallelMax(div.size(), [&](size_t c) { return std::abs(div[c]); });
 }

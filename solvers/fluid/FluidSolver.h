@@ -75,6 +75,7 @@ class FluidSolver {
   std::unique_ptr<PoissonMultigrid> poisson_;
   FaceField u_, advPrev_, adv_, work_, rhs_, delta_, cgDirection_, cgProduct_;
   std::vector<double> p_, phi_, div_, poissonRhs_;
+  mutable std::vector<double> divScratch_;  // for maxDivergence()
   double time_ = 0, dtPrev_ = 0;
   long steps_ = 0;
   StepStats stats_;

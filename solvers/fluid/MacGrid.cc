@@ -269,7 +269,8 @@ void MacGrid::divergence(const FaceField& u, std::vector<double>& div) const {
   });
 }
 
-void MacGrid::gradient(const std::vector<double>& phi, FaceField& out) const {
+template <typename Fn>
+void MacGrid::forEachFaceGradient(const std::vector<double>& phi, Fn&& fn) const {
   const BlockTopology& t = *topo_;
   const HaloTable& h = t.halo(1);
   const int s = h.side;
@@ -290,23 +291,23 @@ void MacGrid::gradient(const std::vector<double>& phi, FaceField& out) const {
             if (k == kUnknown) {
               g = (pad[p] - pad[p - stride[a]]) * invH;
             } else if (k == kOutlet) {
-              // p = 0 on the outlet face, half a cell from the fluid cell centre.
+              // phi = 0 on the outlet face, half a cell from the fluid cell centre.
               g = t.isFluid(int64_t(c)) ? 2 * pad[p] * invH : -2 * pad[p - stride[a]] * invH;
             }
-            out[a][c] = g;
+            fn(a, c, k, g);
           }
         }
   });
 }
 
+void MacGrid::gradient(const std::vector<double>& phi, FaceField& out) const {
+  forEachFaceGradient(phi, [&](int a, size_t c, uint8_t, double g) { out[a][c] = g; });
+}
+
 void MacGrid::subtractGradient(const std::vector<double>& phi, double scale, FaceField& u) const {
-  FaceField g = makeFaceField();
-  gradient(phi, g);
-  for (int a = 0; a < 3; ++a)
-    forEachIndex(u[a].size(), [&](size_t c) {
-      const uint8_t k = kind_[a][c];
-      if (k == kUnknown || k == kOutlet) u[a][c] -= scale * g[a][c];
-    });
+  forEachFaceGradient(phi, [&](int a, size_t c, uint8_t k, double g) {
+    if (k == kUnknown || k == kOutlet) u[a][c] -= scale * g;
+  });
 }
 
 void MacGrid::buildWallStencils() {

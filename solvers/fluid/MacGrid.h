@@ -87,6 +87,9 @@ class MacGrid {
   };
   std::array<WallStencil, 6> walls_;
   void buildWallStencils();
+  /// Calls fn(component, face, kind, gradient of phi on that face) for every face.
+  template <typename Fn>
+  void forEachFaceGradient(const std::vector<double>& phi, Fn&& fn) const;
 };
 
 }  // namespace hfdib

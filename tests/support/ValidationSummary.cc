@@ -30,6 +30,11 @@ std::string referencePath(const std::string& name) {
   return std::string(HFDIB_SOURCE_DIR) + "/../shared/reference/" + name;
 }
 
+void printTiming(const std::string& caseName, const std::string& metric, double value, double,
+                 double, const std::string& unit, bool) {
+  fmt::print("[timing, informational] {} {} = {:.4g} {}\n", caseName, metric, value, unit);
+}
+
 void recordValidation(const std::string& caseName, const std::string& metric, double value,
                       double reference, double tolerance, const std::string& unit, bool passed) {
   const std::string path = validationDir() + "/summary.csv";

@@ -9,6 +9,11 @@ namespace hfdib::test {
 void recordValidation(const std::string& caseName, const std::string& metric, double value,
                       double reference, double tolerance, const std::string& unit, bool passed);
 
+/// Prints an informational timing figure; it is NOT written to summary.csv (timings belong in
+/// benchmarks, docs/BENCHMARKS.md). Same arguments as recordValidation for convenience.
+void printTiming(const std::string& caseName, const std::string& metric, double value,
+                 double reference, double tolerance, const std::string& unit, bool passed);
+
 /// Folder for validation outputs (plots' data), created on demand: build/validation/<sub>.
 std::string validationDir(const std::string& sub = "");
 

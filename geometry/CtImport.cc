@@ -1,0 +1,396 @@
+// CT volume readers (libtiff, raw + .mhd), Otsu threshold and wall segmentation into a level set.
+#include "geometry/CtImport.h"
+
+#include <fmt/format.h>
+#include <openvdb/tools/LevelSetUtil.h>
+#include <openvdb/tools/TopologyToLevelSet.h>
+#include <openvdb/tools/VolumeToMesh.h>
+#include <tiffio.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "engine/Errors.h"
+#include "geometry/MassProperties.h"
+#include "geometry/VdbAccess.h"
+
+namespace hfdib {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// raw + MetaImage header (https://itk.org/Wiki/ITK/MetaIO/Documentation).
+class MhdReader final : public SliceReader {
+ public:
+  MhdReader(const std::string& header, double voxelSize_m, double spacingUnit_m) {
+    std::ifstream in(header);
+    if (!in) throw IoError(fmt::format("cannot open '{}'", header));
+    std::map<std::string, std::string> keys;
+    for (std::string line; std::getline(in, line);) {
+      const auto eq = line.find('=');
+      if (eq == std::string::npos) continue;
+      auto trim = [](std::string s) {
+        s.erase(0, s.find_first_not_of(" \t\r"));
+        s.erase(s.find_last_not_of(" \t\r") + 1);
+        return s;
+      };
+      keys[trim(line.substr(0, eq))] = trim(line.substr(eq + 1));
+    }
+    auto need = [&](const std::string& key) {
+      if (!keys.count(key)) throw InputError(fmt::format("'{}': missing key {}", header, key));
+      return keys[key];
+    };
+    if (need("NDims") != "3") throw InputError(fmt::format("'{}': NDims must be 3", header));
+    std::istringstream dims(need("DimSize"));
+    dims >> info_.dims[0] >> info_.dims[1] >> info_.dims[2];
+    if (!dims || *std::min_element(info_.dims.begin(), info_.dims.end()) <= 0)
+      throw InputError(fmt::format("'{}': bad DimSize '{}'", header, keys["DimSize"]));
+    const std::string type = need("ElementType");
+    if (type == "MET_UCHAR")
+      info_.bitsPerSample = 8;
+    else if (type == "MET_USHORT")
+      info_.bitsPerSample = 16;
+    else
+      throw InputError(
+          fmt::format("'{}': unsupported ElementType {} (MET_UCHAR or MET_USHORT)", header, type));
+    bigEndian_ = keys["BinaryDataByteOrderMSB"] == "True" || keys["ElementByteOrderMSB"] == "True";
+    info_.voxelSize_m = voxelSize_m;
+    if (!(voxelSize_m > 0)) {
+      std::istringstream spacing(need("ElementSpacing"));
+      double sx = 0, sy = 0, sz = 0;
+      spacing >> sx >> sy >> sz;
+      if (!spacing || sx <= 0 || std::abs(sx - sy) > 1e-6 * sx || std::abs(sx - sz) > 1e-6 * sx)
+        throw InputError(
+            fmt::format("'{}': ElementSpacing '{}' must be three equal positive values", header,
+                        keys["ElementSpacing"]));
+      info_.voxelSize_m = sx * spacingUnit_m;
+    }
+    const std::string dataFile = need("ElementDataFile");
+    if (dataFile == "LOCAL")
+      throw InputError(
+          fmt::format("'{}': ElementDataFile LOCAL is not "
+                      "supported; use a separate raw file",
+                      header));
+    raw_ = (fs::path(header).parent_path() / dataFile).string();
+    info_.source = raw_;
+    const std::uintmax_t expected =
+        std::uintmax_t(info_.dims[0]) * info_.dims[1] * info_.dims[2] * (info_.bitsPerSample / 8);
+    if (!fs::exists(raw_))
+      throw IoError(fmt::format("'{}': data file '{}' not found", header, raw_));
+    const std::uintmax_t size = fs::file_size(raw_);
+    if (size != expected)
+      throw InputError(fmt::format(
+          "'{}': header says {}x{}x{} x {} bytes = {} bytes, but '{}' has {} "
+          "bytes ({})",
+          header, info_.dims[0], info_.dims[1], info_.dims[2], info_.bitsPerSample / 8, expected,
+          raw_, size, size < expected ? "truncated" : "header and file size disagree"));
+    file_.open(raw_, std::ios::binary);
+    if (!file_) throw IoError(fmt::format("cannot open '{}'", raw_));
+  }
+  const VolumeInfo& info() const override { return info_; }
+  void readSlice(int z, std::vector<std::uint16_t>& values) override {
+    const std::size_t count = std::size_t(info_.dims[0]) * info_.dims[1];
+    const std::size_t bytes = info_.bitsPerSample / 8;
+    buffer_.resize(count * bytes);
+    file_.seekg(std::streamoff(z) * std::streamoff(count * bytes));
+    file_.read(reinterpret_cast<char*>(buffer_.data()), std::streamsize(buffer_.size()));
+    if (!file_) throw IoError(fmt::format("'{}': read error at slice {}", raw_, z));
+    values.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      if (bytes == 1)
+        values[i] = buffer_[i];
+      else
+        values[i] = bigEndian_ ? std::uint16_t(buffer_[2 * i] << 8 | buffer_[2 * i + 1])
+                               : std::uint16_t(buffer_[2 * i + 1] << 8 | buffer_[2 * i]);
+    }
+  }
+
+ private:
+  VolumeInfo info_;
+  std::string raw_;
+  bool bigEndian_ = false;
+  std::ifstream file_;
+  std::vector<unsigned char> buffer_;
+};
+
+/// Slices from TIFF pages: one multi-page file, or one page per file of a folder.
+class TiffReader final : public SliceReader {
+ public:
+  TiffReader(std::vector<std::string> files, double voxelSize_m) : files_(std::move(files)) {
+    TIFFSetWarningHandler(nullptr);
+    if (!(voxelSize_m > 0))
+      throw InputError(fmt::format(
+          "'{}': TIFF stacks need the voxel size (m) from the command line", files_.front()));
+    info_.voxelSize_m = voxelSize_m;
+    info_.source =
+        files_.size() == 1 ? files_.front() : fs::path(files_.front()).parent_path().string();
+    if (files_.size() == 1) {
+      TIFF* tif = open(files_.front());
+      int pages = 0;
+      do {
+        checkPage(tif, files_.front(), pages);
+        ++pages;
+      } while (TIFFReadDirectory(tif));
+      TIFFClose(tif);
+      info_.dims[2] = pages;
+    } else {
+      for (std::size_t z = 0; z < files_.size(); ++z) {
+        TIFF* tif = open(files_[z]);
+        checkPage(tif, files_[z], int(z));
+        TIFFClose(tif);
+      }
+      info_.dims[2] = int(files_.size());
+    }
+  }
+  const VolumeInfo& info() const override { return info_; }
+  void readSlice(int z, std::vector<std::uint16_t>& values) override {
+    const bool multiPage = files_.size() == 1;
+    const std::string& name = multiPage ? files_.front() : files_[z];
+    TIFF* tif = open(name);
+    if (multiPage && !TIFFSetDirectory(tif, tdir_t(z))) {
+      TIFFClose(tif);
+      throw IoError(fmt::format("'{}': cannot read page {}", name, z));
+    }
+    const int width = info_.dims[0];
+    values.resize(std::size_t(width) * info_.dims[1]);
+    std::vector<unsigned char> line(TIFFScanlineSize(tif));
+    for (int y = 0; y < info_.dims[1]; ++y) {
+      if (TIFFReadScanline(tif, line.data(), std::uint32_t(y)) < 0) {
+        TIFFClose(tif);
+        throw IoError(fmt::format("'{}': truncated at row {} of slice {}", name, y, z));
+      }
+      for (int x = 0; x < width; ++x)
+        values[std::size_t(y) * width + x] =
+            info_.bitsPerSample == 8 ? line[x]
+                                     : reinterpret_cast<const std::uint16_t*>(line.data())[x];
+    }
+    TIFFClose(tif);
+  }
+
+ private:
+  static TIFF* open(const std::string& name) {
+    TIFF* tif = TIFFOpen(name.c_str(), "r");
+    if (!tif) throw IoError(fmt::format("cannot open TIFF '{}'", name));
+    return tif;
+  }
+  void checkPage(TIFF* tif, const std::string& name, int z) {
+    std::uint32_t width = 0, height = 0;
+    std::uint16_t bits = 0, samples = 1;
+    TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &width);
+    TIFFGetField(tif, TIFFTAG_IMAGELENGTH, &height);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_BITSPERSAMPLE, &bits);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLESPERPIXEL, &samples);
+    const bool tiled = TIFFIsTiled(tif) != 0;
+    if ((bits != 8 && bits != 16) || samples != 1 || tiled) {
+      TIFFClose(tif);
+      throw InputError(
+          fmt::format("'{}' slice {}: unsupported layout ({} bits, {} samples{}); need "
+                      "8- or 16-bit grey, strips",
+                      name, z, bits, samples, tiled ? ", tiled" : ""));
+    }
+    if (z == 0) {
+      info_.dims[0] = int(width);
+      info_.dims[1] = int(height);
+      info_.bitsPerSample = bits;
+    } else if (int(width) != info_.dims[0] || int(height) != info_.dims[1] ||
+               bits != info_.bitsPerSample) {
+      TIFFClose(tif);
+      throw InputError(fmt::format("'{}' slice {} is {}x{} at {} bits, slice 0 is {}x{} at {} bits",
+                                   name, z, width, height, bits, info_.dims[0], info_.dims[1],
+                                   info_.bitsPerSample));
+    }
+  }
+  std::vector<std::string> files_;
+  VolumeInfo info_;
+};
+
+/// Face-connected components of mask with fewer than minVoxels voxels (and, if interiorOnly, not
+/// touching the scan box): removed from mask and returned as one grid, with their count.
+openvdb::BoolGrid::Ptr takeSmallComponents(openvdb::BoolGrid& mask, std::size_t minVoxels,
+                                           const openvdb::CoordBBox& scan, bool interiorOnly,
+                                           std::size_t* components) {
+  auto taken = openvdb::BoolGrid::create(false);
+  *components = 0;
+  if (minVoxels == 0) return taken;
+  std::vector<openvdb::BoolTree::Ptr> parts;
+  openvdb::tools::extractActiveVoxelSegmentMasks(mask.tree(), parts);
+  for (const auto& part : parts) {
+    if (part->activeVoxelCount() >= minVoxels) continue;
+    openvdb::CoordBBox box;
+    part->evalActiveVoxelBoundingBox(box);
+    const bool touches = box.min().x() <= scan.min().x() || box.min().y() <= scan.min().y() ||
+                         box.min().z() <= scan.min().z() || box.max().x() >= scan.max().x() ||
+                         box.max().y() >= scan.max().y() || box.max().z() >= scan.max().z();
+    if (interiorOnly && touches) continue;
+    taken->tree().topologyUnion(*part);
+    ++*components;
+  }
+  mask.tree().topologyDifference(taken->tree());
+  return taken;
+}
+
+}  // namespace
+
+std::unique_ptr<SliceReader> openVolume(const std::string& path, double voxelSize_m,
+                                        double mhdSpacingUnit_m) {
+  if (!fs::exists(path)) throw IoError(fmt::format("'{}' does not exist", path));
+  auto isTiff = [](const fs::path& p) {
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    return ext == ".tif" || ext == ".tiff";
+  };
+  if (fs::is_directory(path)) {
+    std::vector<std::string> files;
+    for (const auto& entry : fs::directory_iterator(path))
+      if (entry.is_regular_file() && isTiff(entry.path())) files.push_back(entry.path().string());
+    if (files.empty())
+      throw InputError(fmt::format("folder '{}' holds no .tif/.tiff slices", path));
+    std::sort(files.begin(), files.end());
+    return std::make_unique<TiffReader>(files, voxelSize_m);
+  }
+  if (isTiff(path))
+    return std::make_unique<TiffReader>(std::vector<std::string>{path}, voxelSize_m);
+  if (fs::path(path).extension() == ".mhd")
+    return std::make_unique<MhdReader>(path, voxelSize_m, mhdSpacingUnit_m);
+  throw InputError(
+      fmt::format("'{}': unsupported volume (a folder of TIFF slices, .tif/.tiff, .mhd)", path));
+}
+
+int otsuThreshold(const std::vector<std::uint64_t>& histogram) {
+  double total = 0, sum = 0;
+  for (std::size_t v = 0; v < histogram.size(); ++v) {
+    total += double(histogram[v]);
+    sum += double(v) * double(histogram[v]);
+  }
+  double weight0 = 0, sum0 = 0, best = -1;
+  int threshold = 0;
+  for (std::size_t t = 1; t < histogram.size(); ++t) {  // class 0: values < t
+    weight0 += double(histogram[t - 1]);
+    sum0 += double(t - 1) * double(histogram[t - 1]);
+    const double weight1 = total - weight0;
+    if (weight0 == 0 || weight1 == 0) continue;
+    const double mean0 = sum0 / weight0, mean1 = (sum - sum0) / weight1;
+    const double between = weight0 * weight1 * (mean0 - mean1) * (mean0 - mean1);
+    if (between > best) {
+      best = between;
+      threshold = int(t);
+    }
+  }
+  return threshold;
+}
+
+LevelSet segmentWall(SliceReader& reader, const SegmentationOptions& options,
+                     WallReport* reportOut) {
+  const auto start = std::chrono::steady_clock::now();
+  const VolumeInfo& info = reader.info();
+  WallReport report;
+  report.info = info;
+  std::vector<std::uint16_t> slice;
+  report.threshold = options.threshold;
+  if (options.threshold < 0) {
+    std::vector<std::uint64_t> histogram(std::size_t(1) << info.bitsPerSample, 0);
+    for (int z = 0; z < info.dims[2]; ++z) {
+      reader.readSlice(z, slice);
+      for (std::uint16_t v : slice) ++histogram[std::min<std::size_t>(v, histogram.size() - 1)];
+    }
+    report.threshold = otsuThreshold(histogram);
+    report.otsu = true;
+  }
+  auto solid = openvdb::BoolGrid::create(false);
+  solid->setTransform(
+      openvdb::math::Transform::createLinearTransform(info.voxelSize_m / kGridLengthUnit_m));
+  auto accessor = solid->getAccessor();
+  for (int z = 0; z < info.dims[2]; ++z) {
+    reader.readSlice(z, slice);
+    for (int y = 0; y < info.dims[1]; ++y)
+      for (int x = 0; x < info.dims[0]; ++x) {
+        const int v = slice[std::size_t(y) * info.dims[0] + x];
+        if (options.solidIsBright ? v >= report.threshold : v <= report.threshold) {
+          accessor.setValueOn(openvdb::Coord(x, y, z), true);
+        }
+      }
+  }
+  const double voxels = double(info.dims[0]) * info.dims[1] * info.dims[2];
+  const openvdb::CoordBBox scan(
+      openvdb::Coord(0), openvdb::Coord(info.dims[0] - 1, info.dims[1] - 1, info.dims[2] - 1));
+  auto islands =
+      takeSmallComponents(*solid, options.minIslandVoxels, scan, false, &report.islandsRemoved);
+  report.islandVoxelsRemoved = islands->activeVoxelCount();
+  if (options.minClosedPoreVoxels > 0) {
+    auto pores = openvdb::BoolGrid::create(false);
+    pores->denseFill(scan, true, true);
+    pores->tree().topologyDifference(solid->tree());
+    auto closed =
+        takeSmallComponents(*pores, options.minClosedPoreVoxels, scan, true, &report.poresFilled);
+    report.poreVoxelsFilled = closed->activeVoxelCount();
+    solid->tree().topologyUnion(closed->tree());
+  }
+  report.solidVoxels = solid->activeVoxelCount();
+  if (report.solidVoxels == 0 || double(report.solidVoxels) == voxels)
+    throw InputError(fmt::format("'{}': empty segmentation at threshold {} ({} of {} voxels solid)",
+                                 info.source, report.threshold, report.solidVoxels, voxels));
+  auto grid = openvdb::tools::topologyToLevelSet(*solid, options.halfWidthVoxels, 0, 0, 0);
+  grid->setTransform(solid->transform().copy());
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  grid->setName("wall");
+  LevelSet wall = levelSetFromVdb(grid);
+  const double h = info.voxelSize_m;
+  report.porosityVoxels = 1.0 - double(report.solidVoxels) / voxels;
+  report.porosityLevelSet = 1.0 - computeMassProperties(wall).volume_m3 / (voxels * h * h * h);
+  // Specific surface: area of the zero isosurface (tools::volumeToMesh) inside the box less a
+  // band of halfWidth voxels at each face (the cut faces of the scan are not wall surface), per
+  // volume of that inner box. (topologyToLevelSet's distance is only approximately unit-gradient,
+  // so the smeared-delta area is not used here.)
+  const double margin = options.halfWidthVoxels;
+  std::vector<openvdb::Vec3s> points;
+  std::vector<openvdb::Vec3I> triangles;
+  std::vector<openvdb::Vec4I> quads;
+  openvdb::tools::volumeToMesh(*grid, points, triangles, quads, 0.0, 0.0);
+  auto index = [&](openvdb::Index32 i) {
+    const openvdb::Vec3d ijk = grid->transform().worldToIndex(openvdb::Vec3d(points[i]));
+    return Vec3(ijk.x(), ijk.y(), ijk.z());
+  };
+  auto insideInner = [&](const Vec3& c) {
+    for (int a = 0; a < 3; ++a)
+      if (c[a] < margin - 0.5 || c[a] > info.dims[a] - 0.5 - margin) return false;
+    return true;
+  };
+  double areaVoxels = 0;  // in voxel units^2
+  auto addTriangle = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+    if (insideInner((a + b + c) / 3.0)) areaVoxels += 0.5 * (b - a).cross(c - a).norm();
+  };
+  for (const auto& t : triangles) addTriangle(index(t[0]), index(t[1]), index(t[2]));
+  for (const auto& q : quads) {
+    addTriangle(index(q[0]), index(q[1]), index(q[2]));
+    addTriangle(index(q[0]), index(q[2]), index(q[3]));
+  }
+  double innerVoxels = 1;
+  for (int a = 0; a < 3; ++a) innerVoxels *= info.dims[a] - 2 * margin;
+  report.specificSurface_per_m = areaVoxels / (innerVoxels * h);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (reportOut) *reportOut = report;
+  return wall;
+}
+
+void writeWallVdb(const std::string& path, const LevelSet& wall) {
+  openvdb::initialize();
+  openvdb::FloatGrid::Ptr levelSet = vdbGrid(wall)->deepCopy();
+  levelSet->setName("wall");
+  levelSet->insertMeta("length_unit_m", openvdb::DoubleMetadata(kGridLengthUnit_m));
+  openvdb::FloatGrid::Ptr density = levelSet->deepCopy();
+  openvdb::tools::sdfToFogVolume(*density);
+  density->setName("density");
+  try {
+    openvdb::io::File file(path);
+    file.write({levelSet, density});
+    file.close();
+  } catch (const openvdb::Exception& e) {
+    throw IoError(fmt::format("cannot write '{}': {}", path, e.what()));
+  }
+}
+
+}  // namespace hfdib

@@ -1,0 +1,79 @@
+#pragma once
+// CT volumes (TIFF stacks, raw + .mhd) streamed slice by slice and segmented into a porous-wall
+// level set (solid = inside). The library side of `hfdib ct2vdb`; the subcommand is not wired yet.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/LevelSet.h"
+
+namespace hfdib {
+
+/// Size and sampling of a volume.
+struct VolumeInfo {
+  std::array<int, 3> dims{0, 0, 0};  // voxels along x, y, z (z = slice index)
+  double voxelSize_m = 0;            // cubic voxels
+  int bitsPerSample = 8;             // 8 or 16
+  std::string source;
+};
+
+/// Reads one z slice at a time (row-major, x fastest), so memory stays at one slice.
+class SliceReader {
+ public:
+  virtual ~SliceReader() = default;
+  virtual const VolumeInfo& info() const = 0;
+  /// Slice z in [0, dims[2]) as 16-bit values (8-bit data widened). Throws IoError / InputError.
+  virtual void readSlice(int z, std::vector<std::uint16_t>& values) = 0;
+};
+
+/// Opens a volume: a folder of .tif/.tiff slices (sorted by name), a multi-page .tif/.tiff, or a
+/// .mhd header with its raw file (MET_UCHAR or MET_USHORT, either byte order). voxelSize_m > 0
+/// overrides the header; .mhd ElementSpacing is read in mhdSpacingUnit_m (MetaImage files from
+/// scanners are in mm). TIFF has no reliable spacing: voxelSize_m is then required.
+/// Throws InputError (slices of different sizes, header and file size disagree, truncated file,
+/// unsupported bit depth or layout, missing voxel size) or IoError (cannot open).
+std::unique_ptr<SliceReader> openVolume(const std::string& path, double voxelSize_m = 0,
+                                        double mhdSpacingUnit_m = 1e-3);
+
+/// Otsu's threshold (Otsu 1979, maximise the between-class variance w0 w1 (mu0 - mu1)^2) of a
+/// histogram; returns t such that values >= t form the upper class.
+int otsuThreshold(const std::vector<std::uint64_t>& histogram);
+
+struct SegmentationOptions {
+  int threshold = -1;  // solid if value >= threshold (or <= when solidIsBright is false); -1: Otsu
+  bool solidIsBright = true;  // CT: dense material attenuates more
+  int halfWidthVoxels = 3;
+  /// Solid components (face-connected) with fewer voxels are removed (floating islands); 0: keep.
+  std::size_t minIslandVoxels = 0;
+  /// Pore components not touching the scan's faces with fewer voxels are filled; 0: keep.
+  std::size_t minClosedPoreVoxels = 0;
+};
+
+struct WallReport {
+  VolumeInfo info;
+  int threshold = 0;
+  bool otsu = false;
+  std::size_t solidVoxels = 0;  // after island removal and pore filling
+  std::size_t islandsRemoved = 0, islandVoxelsRemoved = 0;
+  std::size_t poresFilled = 0, poreVoxelsFilled = 0;
+  double porosityVoxels = 0;         // pore voxels / all voxels
+  double porosityLevelSet = 0;       // 1 - level-set volume / box volume
+  double specificSurface_per_m = 0;  // wall surface area / box volume, from the level set
+  double seconds = 0;
+};
+
+/// Segments the volume (two streamed passes: histogram for Otsu, then the solid topology into an
+/// OpenVDB BoolGrid) and converts it with openvdb::tools::topologyToLevelSet (interface on the
+/// voxel faces between solid and pore, no closing or smoothing). Throws InputError on an empty or
+/// full segmentation.
+LevelSet segmentWall(SliceReader& reader, const SegmentationOptions& options = {},
+                     WallReport* report = nullptr);
+
+/// Writes the wall as grid `wall` (level set) and, for Blender and Houdini, grid `density` (fog
+/// volume: 1 inside the solid, ramping to 0 across the band; openvdb::tools::sdfToFogVolume).
+/// Throws IoError.
+void writeWallVdb(const std::string& path, const LevelSet& wall);
+
+}  // namespace hfdib

@@ -1,0 +1,134 @@
+// LevelSet handle: OpenVDB grid wrapper, .vdb I/O and sampling.
+#include "geometry/LevelSet.h"
+
+#include <fmt/format.h>
+#include <openvdb/tools/Interpolation.h>
+
+#include <cmath>
+
+#include "engine/Errors.h"
+#include "geometry/VdbAccess.h"
+
+namespace hfdib {
+
+LevelSet::LevelSet(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+
+double LevelSet::voxelSize() const { return impl_->grid->voxelSize()[0] * kGridLengthUnit_m; }
+
+double LevelSet::halfWidth() const { return double(impl_->grid->background()) * kGridLengthUnit_m; }
+
+Aabb LevelSet::bounds() const {
+  Aabb box;
+  box.min = Vec3::Constant(1.0);
+  box.max = Vec3::Constant(-1.0);
+  const openvdb::CoordBBox ijk = impl_->grid->evalActiveVoxelBoundingBox();
+  if (ijk.empty()) return box;
+  const auto& xform = impl_->grid->transform();
+  const openvdb::Vec3d lo = xform.indexToWorld(ijk.min()) * kGridLengthUnit_m;
+  const openvdb::Vec3d hi = xform.indexToWorld(ijk.max()) * kGridLengthUnit_m;
+  for (int a = 0; a < 3; ++a) {
+    box.min[a] = lo[a];
+    box.max[a] = hi[a];
+  }
+  return box;
+}
+
+std::size_t LevelSet::activeVoxelCount() const { return impl_->grid->activeVoxelCount(); }
+
+std::size_t LevelSet::memoryBytes() const { return impl_->grid->memUsage(); }
+
+void LevelSet::write(const std::string& path, const std::string& gridName) const {
+  openvdb::initialize();
+  openvdb::FloatGrid::Ptr copy = impl_->grid->deepCopy();
+  copy->setName(gridName);
+  copy->insertMeta("length_unit_m", openvdb::DoubleMetadata(kGridLengthUnit_m));
+  try {
+    openvdb::io::File file(path);
+    file.write({copy});
+    file.close();
+  } catch (const openvdb::Exception& e) {
+    throw IoError(fmt::format("cannot write level set '{}' to '{}': {}", gridName, path, e.what()));
+  }
+}
+
+LevelSet LevelSet::read(const std::string& path, const std::string& gridName) {
+  openvdb::initialize();
+  openvdb::GridBase::Ptr base;
+  try {
+    openvdb::io::File file(path);
+    file.open();
+    if (!file.hasGrid(gridName)) {
+      std::string names;
+      for (auto it = file.beginName(); it != file.endName(); ++it) names += " '" + *it + "'";
+      file.close();
+      throw InputError(fmt::format("'{}' has no grid '{}' (grids:{})", path, gridName, names));
+    }
+    base = file.readGrid(gridName);
+    file.close();
+  } catch (const openvdb::Exception& e) {
+    throw IoError(fmt::format("cannot read '{}': {}", path, e.what()));
+  }
+  auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
+  if (!grid) throw InputError(fmt::format("grid '{}' in '{}' is not a float grid", gridName, path));
+  // Files without the unit (from other tools) are taken to be in metres.
+  double unit_m = 1.0;
+  if (auto meta = grid->getMetadata<openvdb::DoubleMetadata>("length_unit_m"))
+    unit_m = meta->value();
+  if (!(unit_m > 0)) throw InputError(fmt::format("'{}': bad length_unit_m {}", path, unit_m));
+  const double factor = unit_m / kGridLengthUnit_m;
+  if (std::abs(factor - 1.0) > 1e-12) {
+    for (auto it = grid->tree().beginValueAll(); it; ++it) it.setValue(float(*it * factor));
+    grid->tree().root().setBackground(float(grid->background() * factor), false);
+    grid->transform().postScale(factor);
+  }
+  return levelSetFromVdb(grid);
+}
+
+openvdb::FloatGrid::ConstPtr vdbGrid(const LevelSet& levelSet) { return levelSet.impl().grid; }
+
+LevelSet levelSetFromVdb(openvdb::FloatGrid::Ptr grid) {
+  if (!grid) throw InputError("null level-set grid");
+  if (grid->getGridClass() != openvdb::GRID_LEVEL_SET)
+    throw InputError(fmt::format("grid '{}' is not a level set (grid class '{}')", grid->getName(),
+                                 openvdb::GridBase::gridClassToString(grid->getGridClass())));
+  if (!grid->hasUniformVoxels() || !grid->transform().isLinear())
+    throw InputError(
+        fmt::format("grid '{}' must have cubic voxels and a linear transform", grid->getName()));
+  auto impl = std::make_shared<LevelSet::Impl>();
+  impl->grid = grid;
+  return LevelSet(impl);
+}
+
+struct LevelSetSampler::Impl {
+  explicit Impl(const openvdb::FloatGrid& g)
+      : grid(g), accessor(g.getConstAccessor()), voxelSize(g.voxelSize()[0] * kGridLengthUnit_m) {}
+  const openvdb::FloatGrid& grid;
+  openvdb::FloatGrid::ConstAccessor accessor;
+  double voxelSize;
+};
+
+LevelSetSampler::LevelSetSampler(const LevelSet& levelSet)
+    : impl_(std::make_unique<Impl>(*levelSet.impl().grid)) {}
+
+LevelSetSampler::~LevelSetSampler() = default;
+
+double LevelSetSampler::distance(const Vec3& pBody) const {
+  const Vec3 p = pBody / kGridLengthUnit_m;
+  const openvdb::Vec3R ijk =
+      impl_->grid.transform().worldToIndex(openvdb::Vec3R(p.x(), p.y(), p.z()));
+  return double(openvdb::tools::QuadraticSampler::sample(impl_->accessor, ijk)) * kGridLengthUnit_m;
+}
+
+Vec3 LevelSetSampler::gradient(const Vec3& pBody) const {
+  const double step = 0.5 * impl_->voxelSize;
+  Vec3 g;
+  for (int a = 0; a < 3; ++a) {
+    Vec3 plus = pBody, minus = pBody;
+    plus[a] += step;
+    minus[a] -= step;
+    g[a] = (distance(plus) - distance(minus)) / (2.0 * step);
+  }
+  return g;
+}
+
+}  // namespace hfdib

@@ -1,0 +1,245 @@
+// CT import: readers (raw + .mhd, TIFF multi-page and folder), errors on bad input (unit), and the
+// segmented wall of a synthetic volume against closed forms (validation).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
+#include <tiffio.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <vector>
+
+#include "engine/Errors.h"
+#include "geometry/CtImport.h"
+#include "tests/support/ValidationSummary.h"
+
+namespace hfdib {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Synthetic scan: n^3 voxels of solid (200) with one spherical pore (40) of radius r voxels.
+struct Scan {
+  int n = 40;
+  double r = 12;
+  double cx = 20.3, cy = 19.6, cz = 20.1;
+  bool features = false;  // a solid island (r 2) in the pore, a closed pore (r 2) in the solid
+  bool island(int x, int y, int z) const {
+    return features && (x - cx) * (x - cx) + (y - cy) * (y - cy) + (z - cz) * (z - cz) < 4.0;
+  }
+  bool smallPore(int x, int y, int z) const {
+    return features &&
+           (x - 6.2) * (x - 6.2) + (y - 6.7) * (y - 6.7) + (z - 33.1) * (z - 33.1) < 4.0;
+  }
+  bool pore(int x, int y, int z) const {
+    const bool big = (x - cx) * (x - cx) + (y - cy) * (y - cy) + (z - cz) * (z - cz) < r * r;
+    return (big && !island(x, y, z)) || smallPore(x, y, z);
+  }
+  std::size_t count(bool (Scan::*predicate)(int, int, int) const) const {
+    std::size_t n3 = 0;
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) n3 += (this->*predicate)(x, y, z);
+    return n3;
+  }
+  std::uint16_t value(int x, int y, int z) const { return pore(x, y, z) ? 40 : 200; }
+  std::size_t poreVoxels() const {
+    std::size_t count = 0;
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) count += pore(x, y, z);
+    return count;
+  }
+};
+
+std::string dir(const std::string& name) {
+  const std::string d = test::validationDir("geometry/ct/" + name);
+  return d;
+}
+
+void writeMhd(const Scan& s, const std::string& folder, const std::string& type, long extraBytes) {
+  std::ofstream(folder + "/scan.mhd")
+      << "ObjectType = Image\nNDims = 3\nDimSize = " << s.n << " " << s.n << " " << s.n
+      << "\nElementSpacing = 0.01 0.01 0.01\n"
+      << "ElementType = " << type << "\nElementDataFile = scan.raw\n";
+  std::ofstream raw(folder + "/scan.raw", std::ios::binary);
+  std::vector<char> bytes;
+  for (int z = 0; z < s.n; ++z)
+    for (int y = 0; y < s.n; ++y)
+      for (int x = 0; x < s.n; ++x) bytes.push_back(char(s.value(x, y, z)));
+  bytes.resize(std::size_t(long(bytes.size()) + extraBytes));
+  raw.write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+/// 16-bit TIFF pages (one file, or one file per slice when perSlice).
+void writeTiff(const Scan& s, const std::string& folder, bool perSlice, int badSlice = -1) {
+  TIFF* tif = nullptr;
+  for (int z = 0; z < s.n; ++z) {
+    if (perSlice || z == 0)
+      tif = TIFFOpen(
+          (perSlice ? fmt::format("{}/slice_{:03d}.tif", folder, z) : folder + "/stack.tif")
+              .c_str(),
+          "w");
+    const int width = z == badSlice ? s.n + 1 : s.n;
+    TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, width);
+    TIFFSetField(tif, TIFFTAG_IMAGELENGTH, s.n);
+    TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, 16);
+    TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, 1);
+    TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
+    TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+    TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, 1);
+    std::vector<std::uint16_t> row(width);
+    for (int y = 0; y < s.n; ++y) {
+      for (int x = 0; x < width; ++x)
+        row[x] = std::uint16_t(s.value(std::min(x, s.n - 1), y, z) * 100);
+      TIFFWriteScanline(tif, row.data(), std::uint32_t(y));
+    }
+    if (perSlice)
+      TIFFClose(tif);
+    else
+      TIFFWriteDirectory(tif);
+  }
+  if (!perSlice) TIFFClose(tif);
+}
+
+TEST(GeometryCtUnit, OtsuSplitsTwoPeaks) {
+  std::vector<std::uint64_t> histogram(256, 0);
+  histogram[40] = 1000;
+  histogram[200] = 3000;
+  const int t = otsuThreshold(histogram);
+  EXPECT_GT(t, 40);
+  EXPECT_LE(t, 200);
+}
+
+TEST(GeometryCtUnit, AllReadersGiveTheSameSolid) {
+  const Scan scan;
+  const std::size_t solid = std::size_t(scan.n) * scan.n * scan.n - scan.poreVoxels();
+  const std::string mhd = dir("mhd"), stack = dir("stack"), folder = dir("folder");
+  writeMhd(scan, mhd, "MET_UCHAR", 0);
+  writeTiff(scan, stack, false);
+  writeTiff(scan, folder, true);
+  for (const auto& [path, voxelSize] :
+       {std::pair{mhd + "/scan.mhd", 0.0}, std::pair{stack + "/stack.tif", 1e-5},
+        std::pair{folder, 1e-5}}) {
+    auto reader = openVolume(path, voxelSize);
+    EXPECT_EQ(reader->info().dims[2], scan.n) << path;
+    EXPECT_NEAR(reader->info().voxelSize_m, 1e-5, 1e-12) << path;  // .mhd: 0.01 mm
+    WallReport report;
+    segmentWall(*reader, {}, &report);
+    EXPECT_TRUE(report.otsu);
+    EXPECT_EQ(report.solidVoxels, solid) << path;  // exact: noise-free two-phase data
+  }
+}
+
+TEST(GeometryCtUnit, IslandsRemovedClosedPoresFilledAndVdbWritten) {
+  Scan scan;
+  scan.features = true;
+  const std::string folder = dir("features");
+  writeMhd(scan, folder, "MET_UCHAR", 0);
+  auto reader = openVolume(folder + "/scan.mhd");
+  SegmentationOptions options;
+  options.minIslandVoxels = 100;      // the island has ~33 voxels, the wall ~56 000
+  options.minClosedPoreVoxels = 100;  // the small pore ~33, the big one ~7 000
+  WallReport report;
+  const LevelSet wall = segmentWall(*reader, options, &report);
+  EXPECT_EQ(report.islandsRemoved, 1u);
+  EXPECT_EQ(report.islandVoxelsRemoved, scan.count(&Scan::island));
+  EXPECT_EQ(report.poresFilled, 1u);
+  EXPECT_EQ(report.poreVoxelsFilled, scan.count(&Scan::smallPore));
+  const std::size_t all = std::size_t(scan.n) * scan.n * scan.n;
+  EXPECT_EQ(report.solidVoxels, all - scan.count(&Scan::pore) - scan.count(&Scan::island) +
+                                    scan.count(&Scan::smallPore));
+  const std::string path = folder + "/wall.vdb";
+  writeWallVdb(path, wall);
+  openvdb::initialize();
+  openvdb::io::File file(path);
+  file.open();
+  EXPECT_TRUE(file.hasGrid("wall"));
+  EXPECT_TRUE(file.hasGrid("density"));
+  auto density = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("density"));
+  file.close();
+  ASSERT_TRUE(density);
+  EXPECT_EQ(density->getGridClass(), openvdb::GRID_FOG_VOLUME);
+  // Deep in the solid (voxel 6, 34, 6: 5+ voxels from the faces and the pores, beyond the 3-voxel
+  // band) the fog density is 1; in the big pore it is 0.
+  auto accessor = density->getConstAccessor();
+  EXPECT_FLOAT_EQ(accessor.getValue(openvdb::Coord(6, 34, 6)), 1.0f);
+  EXPECT_FLOAT_EQ(accessor.getValue(openvdb::Coord(20, 20, 28)), 0.0f);
+  EXPECT_NO_THROW(LevelSet::read(path, "wall"));
+}
+
+TEST(GeometryCtUnit, BadInputsAreInputErrors) {
+  const Scan scan;
+  const std::string truncated = dir("truncated"), longer = dir("longer"), floaty = dir("float");
+  writeMhd(scan, truncated, "MET_UCHAR", -100);
+  writeMhd(scan, longer, "MET_UCHAR", 7);
+  writeMhd(scan, floaty, "MET_FLOAT", 0);
+  auto message = [](const std::string& path, double voxel = 0) {
+    try {
+      openVolume(path, voxel);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(truncated + "/scan.mhd").find("truncated"), std::string::npos);
+  EXPECT_NE(message(longer + "/scan.mhd").find("disagree"), std::string::npos);
+  EXPECT_NE(message(floaty + "/scan.mhd").find("unsupported ElementType"), std::string::npos);
+  const std::string mixed = dir("mixed");
+  writeTiff(scan, mixed, true, 5);
+  EXPECT_NE(message(mixed, 1e-5).find("slice 5"), std::string::npos) << message(mixed, 1e-5);
+  const std::string stack = dir("stack");
+  writeTiff(scan, stack, false);
+  EXPECT_NE(message(stack + "/stack.tif").find("voxel size"), std::string::npos);
+  EXPECT_THROW(openVolume(dir("stack") + "/none.mhd"), IoError);
+  // A uniform scan has nothing to segment.
+  Scan uniform;
+  uniform.r = 0;
+  const std::string flat = dir("flat");
+  writeMhd(uniform, flat, "MET_UCHAR", 0);
+  auto reader = openVolume(flat + "/scan.mhd");
+  EXPECT_THROW(segmentWall(*reader), InputError);
+}
+
+TEST(GeometryCtValidation, SphericalPorePorosityAndSurface) {
+  // Porosity: the voxel count against 4/3 pi r^3 / n^3 (digitisation of a 12-voxel sphere: 1 %),
+  // and the level set's volume against the voxel count (interface on voxel faces: 1 %).
+  // Specific surface: the wall's zero set lies on the voxel faces between solid and pore, and its
+  // marching-cubes mesh chamfers the stairs (a raw staircase would give 3/2 of 4 pi r^2); for a
+  // 12-voxel pore it is asserted within 5 % of 4 pi r^2 per inner-box volume.
+  const Scan scan;
+  const std::string mhd = dir("validation");
+  writeMhd(scan, mhd, "MET_UCHAR", 0);
+  auto reader = openVolume(mhd + "/scan.mhd");
+  WallReport report;
+  segmentWall(*reader, {}, &report);
+  const double n3 = std::pow(scan.n, 3), pi = std::numbers::pi;
+  const double exactPorosity = 4.0 / 3.0 * pi * std::pow(scan.r, 3) / n3;
+  const int inner = scan.n - 6;  // the box less the 3-voxel band at each face
+  const double exactSurface = 4 * pi * scan.r * scan.r / (std::pow(inner, 3) * 1e-5);
+  const double porosityError = std::abs(report.porosityVoxels / exactPorosity - 1);
+  const double levelSetError = std::abs(report.porosityLevelSet / report.porosityVoxels - 1);
+  const double surfaceRatio = report.specificSurface_per_m / exactSurface;
+  fmt::print(
+      "ct pore: threshold {} (Otsu), porosity {:.5f} (exact {:.5f}, level set {:.5f}), "
+      "specific surface ratio {:.3f}, {:.3f} s\n",
+      report.threshold, report.porosityVoxels, exactPorosity, report.porosityLevelSet, surfaceRatio,
+      report.seconds);
+  test::recordValidation("geometry_ct_spherical_pore", "porosity_rel_error", porosityError, 0, 1e-2,
+                         "-", porosityError <= 1e-2);
+  test::recordValidation("geometry_ct_spherical_pore", "levelset_vs_voxel_porosity", levelSetError,
+                         0, 1e-2, "-", levelSetError <= 1e-2);
+  test::recordValidation("geometry_ct_spherical_pore", "specific_surface_ratio", surfaceRatio, 1,
+                         0.05, "-", std::abs(surfaceRatio - 1) <= 0.05);
+  test::printTiming("geometry_ct_spherical_pore", "segment_seconds_40cubed", report.seconds, 0,
+                         0, "s", true);
+  EXPECT_LE(porosityError, 1e-2);
+  EXPECT_LE(levelSetError, 1e-2);
+  EXPECT_NEAR(surfaceRatio, 1.0, 0.05);
+}
+
+}  // namespace
+}  // namespace hfdib
