@@ -10,6 +10,7 @@
 #include "engine/Errors.h"
 #include "engine/Log.h"
 #include "engine/Version.h"
+#include "apps/hfdib/Ct2Vdb.h"
 #include "solvers/Simulation.h"
 
 int main(int argc, char** argv) {
@@ -38,6 +39,8 @@ int main(int argc, char** argv) {
   run->add_option("--log", verbosity, "Verbosity: quiet, normal, debug")
       ->check(CLI::IsMember({"quiet", "normal", "debug"}));
 
+  auto ct2vdb = addCt2VdbCommand(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -60,6 +63,7 @@ int main(int argc, char** argv) {
         std::cout << p.toMarkdown();
       return 0;
     }
+    if (const int rc = ct2vdb(); rc >= 0) return rc;
     if (!*run) {
       std::cout << app.help();
       return 2;

@@ -42,3 +42,12 @@ add_test(NAME app_restart COMMAND bash -c "set -e; rm -rf ${OUT}/restart; \
 set_tests_properties(app_restart PROPERTIES LABELS app TIMEOUT 120)
 hfdib_app_test(restart_wrong_grid 2 "checkpoint .* was written for a grid of 16 x 16 x 8" run ${CASES}/tiny_cavity.toml -o @OUT@ --set domain.cells=[32,32,8] --set domain.size=[1,1,0.25] --restart ${OUT}/restart/checkpoint.bin)
 set_tests_properties(app_restart_wrong_grid PROPERTIES DEPENDS app_restart)
+
+# hfdib ct2vdb on a synthetic scan (channel of radius 6 voxels in a 24^3 block: porosity
+# pi 6^2 / 24^2 = 0.196 up to the voxel staircase), and its bad inputs.
+add_test(NAME app_ct2vdb COMMAND bash -c "set -e; rm -rf ${OUT}/ct; python3 ${CMAKE_CURRENT_SOURCE_DIR}/make_ct.py ${OUT}/ct; \
+  ${HFDIB_BIN} ct2vdb ${OUT}/ct/wall.mhd -o ${OUT}/ct/wall.vdb 2>&1 | tee ${OUT}/ct/log.txt; \
+  test -s ${OUT}/ct/wall.vdb; grep -Eq 'porosity 0\\.(19|20)[0-9]* \\(voxels\\)' ${OUT}/ct/log.txt")
+set_tests_properties(app_ct2vdb PROPERTIES LABELS app TIMEOUT 120)
+hfdib_app_test(ct2vdb_missing 4 "cannot open|does not exist|not found" ct2vdb ${OUT}/nonexistent.mhd -o ${OUT}/x.vdb)
+hfdib_app_test(ct2vdb_no_output 2 "output" ct2vdb ${OUT}/nonexistent.mhd)
