@@ -29,18 +29,8 @@ BodyFrameLevelSet toBodyFrame(const LevelSet& input) {
   body.bodyToInput.rotation = inInput.principalAxes;
   body.bodyToInput.position_m = inInput.centroid_m;
   // Body-frame box: the input's band box, rotated (its 8 corners) about the centroid.
-  const Aabb inputBox = input.bounds();
-  Aabb box;
-  box.min = Vec3::Constant(1e300);
-  box.max = Vec3::Constant(-1e300);
-  for (int corner = 0; corner < 8; ++corner) {
-    const Vec3 p((corner & 1) ? inputBox.max.x() : inputBox.min.x(),
-                 (corner & 2) ? inputBox.max.y() : inputBox.min.y(),
-                 (corner & 4) ? inputBox.max.z() : inputBox.min.z());
-    const Vec3 q = body.bodyToInput.toBody(p);
-    box.min = box.min.cwiseMin(q);
-    box.max = box.max.cwiseMax(q);
-  }
+  const Aabb box =
+      mappedBounds(input.bounds(), [&](const Vec3& p) { return body.bodyToInput.toBody(p); });
   const double h = input.voxelSize();
   const double halfWidthVoxels = input.halfWidth() / h;
   // The clamped distance of the input is still 1-Lipschitz, so block skipping stays valid. One

@@ -20,6 +20,22 @@ struct Aabb {
   bool empty() const { return (max.array() < min.array()).any(); }
 };
 
+/// Axis-aligned box around the 8 corners of `box` mapped by `map` (a rigid transform).
+template <typename Map>
+Aabb mappedBounds(const Aabb& box, Map&& map) {
+  Aabb out;
+  out.min = Vec3::Constant(1e300);
+  out.max = Vec3::Constant(-1e300);
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 p((corner & 1) ? box.max.x() : box.min.x(), (corner & 2) ? box.max.y() : box.min.y(),
+                 (corner & 4) ? box.max.z() : box.min.z());
+    const Vec3 q = map(p);
+    out.min = out.min.cwiseMin(q);
+    out.max = out.max.cwiseMax(q);
+  }
+  return out;
+}
+
 /// Rigid transform body -> world: x_world = rotation * x_body + position_m.
 struct RigidPose {
   Mat3 rotation = Mat3::Identity();

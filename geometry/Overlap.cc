@@ -16,19 +16,7 @@ namespace {
 
 /// World-space bounding box of a body's narrow band.
 Aabb worldBounds(const LevelSet& ls, const RigidPose& pose) {
-  const Aabb body = ls.bounds();
-  Aabb world;
-  world.min = Vec3::Constant(1e300);
-  world.max = Vec3::Constant(-1e300);
-  for (int corner = 0; corner < 8; ++corner) {
-    const Vec3 p((corner & 1) ? body.max.x() : body.min.x(),
-                 (corner & 2) ? body.max.y() : body.min.y(),
-                 (corner & 4) ? body.max.z() : body.min.z());
-    const Vec3 w = pose.toWorld(p);
-    world.min = world.min.cwiseMin(w);
-    world.max = world.max.cwiseMax(w);
-  }
-  return world;
+  return mappedBounds(ls.bounds(), [&](const Vec3& p) { return pose.toWorld(p); });
 }
 
 /// Partial sums of one slab of samples (weights in samples; scaled by spacing^3 at the end).
