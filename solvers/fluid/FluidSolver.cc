@@ -104,10 +104,24 @@ int FluidSolver::solveViscous(double a, const FaceField& rhs, FaceField& x) {
   FaceField& r = rhs_;  // overwritten: rhs is consumed
   FaceField& pdir = cgDirection_;
   FaceField& q = cgProduct_;
-  for (int c = 0; c < 3; ++c) std::fill(x[c].begin(), x[c].end(), 0.0);
-  if (&r != &rhs) r = rhs;
-  const double bNorm = std::sqrt(faceDot(r, r));
-  if (bNorm == 0) return 0;
+  // x holds the initial guess on entry; r = rhs - A x (r aliases rhs).
+  const double bNorm = std::sqrt(faceDot(rhs, rhs));
+  if (bNorm == 0) {
+    for (int c = 0; c < 3; ++c) std::fill(x[c].begin(), x[c].end(), 0.0);
+    return 0;
+  }
+  mac_.helmholtz(x, k, q);
+  double r0 = 0;
+  for (int c = 0; c < 3; ++c) {
+    auto& rc = r[c];
+    const auto& qc = q[c];
+    const auto& bc = rhs[c];
+    r0 += deterministicSum(rc.size(), [&](size_t i) {
+      rc[i] = bc[i] - qc[i];
+      return rc[i] * rc[i];
+    });
+  }
+  if (std::sqrt(r0) <= case_.momentumTolerance * bNorm) return 0;
   // Jacobi preconditioner z = D^-1 r is never stored: rz = sum r^2 / d, then p = r / d + beta p.
   auto precondDot = [&]() {
     double rz = 0;
@@ -189,6 +203,10 @@ const StepStats& FluidSolver::step(double dt) {
     });
   }
   // 2. Crank-Nicolson viscous predictor for the increment: (I - nu dt/2 L) du = rhs.
+  // Initial guess: the previous increment scaled to this step (increments vary slowly in time).
+  const double incrementScale = steps_ > 0 ? dt / dtPrev_ : 0.0;
+  for (int a = 0; a < 3; ++a)
+    forEachIndex(n, [&](size_t c) { delta_[a][c] *= incrementScale; });
   stats_.momentumIterations = solveViscous(0.5 * nu * dt, rhs_, delta_);
   for (int a = 0; a < 3; ++a)
     forEachIndex(n, [&](size_t c) { u_[a][c] += delta_[a][c]; });
@@ -303,7 +321,7 @@ std::vector<double> FluidSolver::cellCentredVelocity(int a) const {
 
 namespace {
 
-constexpr char kCheckpointMagic[8] = {'H', 'F', 'D', 'I', 'B', 'C', 'K', '1'};
+constexpr char kCheckpointMagic[8] = {'H', 'F', 'D', 'I', 'B', 'C', 'K', '2'};
 
 template <typename T>
 void writePod(std::ostream& out, const T& v) {
@@ -332,6 +350,7 @@ void FluidSolver::saveState(std::ostream& out) const {
   writePod(out, int64_t(steps_));
   for (int a = 0; a < 3; ++a) writeArray(out, u_[a]);
   for (int a = 0; a < 3; ++a) writeArray(out, advPrev_[a]);
+  for (int a = 0; a < 3; ++a) writeArray(out, delta_[a]);  // initial guess of the next solve
   writeArray(out, p_);
   writeArray(out, phi_);
 }
@@ -360,6 +379,7 @@ void FluidSolver::loadState(std::istream& in, const std::string& source) {
   steps_ = long(steps);
   for (int a = 0; a < 3; ++a) readArray(in, u_[a]);
   for (int a = 0; a < 3; ++a) readArray(in, advPrev_[a]);
+  for (int a = 0; a < 3; ++a) readArray(in, delta_[a]);
   readArray(in, p_);
   readArray(in, phi_);
   if (!in) throw InputError(fmt::format("checkpoint '{}' is truncated", source));
