@@ -51,3 +51,10 @@ add_test(NAME app_ct2vdb COMMAND bash -c "set -e; rm -rf ${OUT}/ct; python3 ${CM
 set_tests_properties(app_ct2vdb PROPERTIES LABELS app TIMEOUT 120)
 hfdib_app_test(ct2vdb_missing 4 "cannot open|does not exist|not found" ct2vdb ${OUT}/nonexistent.mhd -o ${OUT}/x.vdb)
 hfdib_app_test(ct2vdb_no_output 2 "output" ct2vdb ${OUT}/nonexistent.mhd)
+
+# Every example case must stay valid (checked with --dry-run: nothing is written).
+file(GLOB EXAMPLE_CASES ${PROJECT_SOURCE_DIR}/assets/cases/*/*.toml)
+foreach(c ${EXAMPLE_CASES})
+  get_filename_component(stem ${c} NAME_WE)
+  hfdib_app_test(example_${stem} 0 "dry run: case is valid" run ${c} -o @OUT@ --dry-run)
+endforeach()
