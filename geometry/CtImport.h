@@ -1,6 +1,6 @@
 #pragma once
 // CT volumes (TIFF stacks, raw + .mhd) streamed slice by slice and segmented into a porous-wall
-// level set (solid = inside). The library side of `hfdib ct2vdb`; the subcommand is not wired yet.
+// level set (solid = inside). The library side of `hfdib ct2vdb` (apps/hfdib/Ct2Vdb.cc).
 #include <array>
 #include <cstdint>
 #include <memory>
