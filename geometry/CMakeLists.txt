@@ -18,6 +18,7 @@ add_library(hfdib_geometry
   TriangleMesh.cc
   BodyFrame.cc
   CtImport.cc
+  SyntheticWall.cc
 )
 target_include_directories(hfdib_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hfdib_geometry

@@ -283,6 +283,49 @@ int otsuThreshold(const std::vector<std::uint64_t>& histogram) {
   return threshold;
 }
 
+namespace {
+
+// Pore chords along the three axes of the scan (see WallReport::meanPoreChord_m); the chord-length
+// histogram counts complete chords along x (bounded by solid at both ends).
+void measurePoreChords(const openvdb::BoolGrid& solid, const VolumeInfo& info, WallReport& report) {
+  const auto& n = info.dims;
+  auto acc = solid.getConstAccessor();
+  double poreLength = 0, transitions = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (int a = 0; a < n[u]; ++a)
+      for (int b = 0; b < n[v]; ++b) {
+        bool prevSolid = true, sawSolid = false;
+        int run = 0;
+        for (int t = 0; t < n[axis]; ++t) {
+          openvdb::Coord c;
+          c[axis] = t;
+          c[u] = a;
+          c[v] = b;
+          const bool isSolid = acc.isValueOn(c);
+          if (!isSolid) {
+            poreLength += 1;
+            ++run;
+          }
+          if (t > 0 && isSolid != prevSolid) transitions += 1;
+          if (isSolid) {
+            if (axis == 0 && run > 0 && sawSolid) {
+              if (report.poreChordHistogram.size() < std::size_t(run))
+                report.poreChordHistogram.resize(run, 0);
+              ++report.poreChordHistogram[run - 1];
+            }
+            run = 0;
+            sawSolid = true;
+          }
+          prevSolid = isSolid;
+        }
+      }
+  }
+  report.meanPoreChord_m = transitions > 0 ? 2 * poreLength / transitions * info.voxelSize_m : 0;
+}
+
+}  // namespace
+
 LevelSet segmentWall(SliceReader& reader, const SegmentationOptions& options,
                      WallReport* reportOut) {
   const auto start = std::chrono::steady_clock::now();
@@ -330,6 +373,7 @@ LevelSet segmentWall(SliceReader& reader, const SegmentationOptions& options,
     solid->tree().topologyUnion(closed->tree());
   }
   report.solidVoxels = solid->activeVoxelCount();
+  measurePoreChords(*solid, info, report);
   if (report.solidVoxels == 0 || double(report.solidVoxels) == voxels)
     throw InputError(fmt::format("'{}': empty segmentation at threshold {} ({} of {} voxels solid)",
                                  info.source, report.threshold, report.solidVoxels, voxels));

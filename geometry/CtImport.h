@@ -61,6 +61,12 @@ struct WallReport {
   double porosityVoxels = 0;         // pore voxels / all voxels
   double porosityLevelSet = 0;       // 1 - level-set volume / box volume
   double specificSurface_per_m = 0;  // wall surface area / box volume, from the level set
+  /// Mean pore chord (mean intercept length of the pore phase along x, y and z lines):
+  /// 2 * pore length / number of pore-solid transitions (stereological estimator, unbiased by
+  /// the scan's edges). For pores it equals 4 porosity / specific surface (Cauchy-Crofton).
+  double meanPoreChord_m = 0;
+  /// Lengths (in voxels) of the complete pore chords along x: count of chords of length i + 1.
+  std::vector<std::uint64_t> poreChordHistogram;
   double seconds = 0;
 };
 

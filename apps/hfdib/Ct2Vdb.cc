@@ -53,11 +53,12 @@ std::function<int()> addCt2VdbCommand(CLI::App& app) {
     writeWallVdb(o->output, wall);
     const auto& d = report.info.dims;
     logger().info("{}: {} x {} x {} voxels of {:.4g} m, threshold {}{}; porosity {:.4f} (voxels) "
-                  "{:.4f} (level set); specific surface {:.4g} 1/m; {} islands and {} closed pores "
-                  "removed; {:.2f} s -> {}",
+                  "{:.4f} (level set); specific surface {:.4g} 1/m; mean pore chord {:.4g} m; {} "
+                  "islands and {} closed pores removed; {:.2f} s -> {}",
                   o->input, d[0], d[1], d[2], report.info.voxelSize_m, report.threshold,
                   report.otsu ? " (Otsu)" : "", report.porosityVoxels, report.porosityLevelSet,
-                  report.specificSurface_per_m, report.islandsRemoved, report.poresFilled,
+                  report.specificSurface_per_m, report.meanPoreChord_m, report.islandsRemoved,
+                  report.poresFilled,
                   report.seconds, o->output);
     return 0;
   };

@@ -11,6 +11,7 @@
 #include "engine/Log.h"
 #include "engine/Version.h"
 #include "apps/hfdib/Ct2Vdb.h"
+#include "apps/hfdib/SynthWall.h"
 #include "solvers/Simulation.h"
 
 int main(int argc, char** argv) {
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"quiet", "normal", "debug"}));
 
   auto ct2vdb = addCt2VdbCommand(app);
+  auto synthwall = addSynthWallCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (const int rc = ct2vdb(); rc >= 0) return rc;
+    if (const int rc = synthwall(); rc >= 0) return rc;
     if (!*run) {
       std::cout << app.help();
       return 2;

@@ -58,3 +58,11 @@ foreach(c ${EXAMPLE_CASES})
   get_filename_component(stem ${c} NAME_WE)
   hfdib_app_test(example_${stem} 0 "dry run: case is valid" run ${c} -o @OUT@ --dry-run)
 endforeach()
+
+# hfdib synthwall -> hfdib ct2vdb round trip (the synthetic wall's porosity comes back).
+add_test(NAME app_synthwall_ct2vdb COMMAND bash -c "set -e; rm -rf ${OUT}/sw; mkdir -p ${OUT}/sw; \
+  ${HFDIB_BIN} synthwall -o ${OUT}/sw/wall.tif --voxels 48 48 48 --voxel-size 1e-6 --porosity 0.5 --pore-size 10e-6 2>&1 | tee ${OUT}/sw/gen.txt; \
+  ${HFDIB_BIN} ct2vdb ${OUT}/sw/wall.tif --voxel-size 1e-6 -o ${OUT}/sw/wall.vdb 2>&1 | tee ${OUT}/sw/imp.txt; \
+  gen=$(grep -oE 'porosity [0-9.]+' ${OUT}/sw/gen.txt | head -1); grep -q \"$gen (voxels)\" ${OUT}/sw/imp.txt")
+set_tests_properties(app_synthwall_ct2vdb PROPERTIES LABELS app TIMEOUT 120)
+hfdib_app_test(synthwall_bad_porosity 2 "porosity" synthwall -o ${OUT}/x.tif --porosity 1.5)

@@ -14,3 +14,5 @@ hfdib_add_test(NAME geometry_ct_import LABEL unit TIMEOUT 120 FILTER "GeometryCt
   SOURCES test_ct_import.cc LIBS hfdib_geometry TIFF::TIFF OpenVDB::openvdb)
 hfdib_add_test(NAME geometry_ct_import LABEL validation TIMEOUT 120 FILTER "GeometryCtValidation.*"
   SOURCES test_ct_import.cc LIBS hfdib_geometry TIFF::TIFF)
+hfdib_add_test(NAME geometry_synthetic_wall LABEL validation TIMEOUT 300
+  SOURCES test_synthetic_wall.cc LIBS hfdib_geometry)
