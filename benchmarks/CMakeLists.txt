@@ -1,3 +1,5 @@
 # Benchmarks: not tests; they print tables quoted in docs/BENCHMARKS.md.
 add_executable(bench_fluid_step fluid_step.cc)
 target_link_libraries(bench_fluid_step PRIVATE hfdib_solvers)
+add_executable(bench_ct_import ct_import.cc)
+target_link_libraries(bench_ct_import PRIVATE hfdib_geometry)
