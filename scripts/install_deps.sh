@@ -9,6 +9,7 @@ PKGS=(
   libeigen3-dev libsuitesparse-dev libcgal-dev libgmp-dev libmpfr-dev libhdf5-dev
   libcli11-dev libtomlplusplus-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtiff-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3
 )
 missing=()
 for p in "${PKGS[@]}"; do
