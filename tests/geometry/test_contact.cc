@@ -161,6 +161,18 @@ void record(const std::string& name, const OverlapErrors& e, double tolerance,
   test::printTiming(name, "query_seconds", e.seconds, 0, 0, "s", true);
 }
 
+// Records one overlap case and asserts the common bounds: volume and area within 1 % (issue 3),
+// centroid within the depth-dependent tolerance, normal exact to 1e-3 (symmetric cases).
+void checkOverlap(const std::string& name, const OverlapErrors& e, double depth, double r,
+                  double depthFraction) {
+  const double centroidTolerance = centroidToleranceOverDepth(depth, r / 8);
+  record(name, e, 1e-2, centroidTolerance);
+  EXPECT_LE(e.volume, 1e-2) << depthFraction;
+  EXPECT_LE(e.area, 1e-2) << depthFraction;
+  EXPECT_LE(e.centroid, centroidTolerance) << depthFraction;
+  EXPECT_LE(e.normal, 1e-3) << depthFraction;
+}
+
 TEST(GeometryOverlap, SphereSphereLensAtDefaultResolution) {
   // Default resolution: 16 voxels across, samples at half a voxel. Issue 3: <= 1 % at the default
   // resolution. Depths 2-40 % of R (shallow contacts are resolved by the automatic refinement of
@@ -169,14 +181,9 @@ TEST(GeometryOverlap, SphereSphereLensAtDefaultResolution) {
   const Mat3 tilted = Eigen::AngleAxisd(0.7, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
   for (double depthFraction : {0.02, 0.1, 0.2, 0.4}) {
     const OverlapErrors e = sphereSphere(r, r, depthFraction * r, 16, tilted);
-    const double centroidTolerance = centroidToleranceOverDepth(depthFraction * r, r / 8);
-    record(fmt::format("geometry_overlap_lens_depth{}R", depthFraction), e, 1e-2,
-           centroidTolerance);
-    EXPECT_LE(e.volume, 1e-2) << depthFraction;
-    EXPECT_LE(e.area, 1e-2) << depthFraction;
-    EXPECT_LE(e.centroid, centroidTolerance) << depthFraction;
-    EXPECT_LE(e.normal, 1e-3) << depthFraction;  // symmetric lens: normal exact up to round-off
-    EXPECT_LE(e.depth, 0.1) << depthFraction;    // min over samples: sampled to ~1/4 sample
+    checkOverlap(fmt::format("geometry_overlap_lens_depth{}R", depthFraction), e,
+                 depthFraction * r, r, depthFraction);
+    EXPECT_LE(e.depth, 0.1) << depthFraction;  // min over samples: sampled to ~1/4 sample
   }
   const OverlapErrors unequal = sphereSphere(r, 0.6 * r, 0.2 * r, 16);
   record("geometry_overlap_lens_unequal", unequal, 1e-2, 1e-2);
@@ -226,13 +233,8 @@ TEST(GeometryOverlap, SpherePlaneCap) {
   const double r = 0.5e-3;
   for (double depthFraction : {0.02, 0.1, 0.2, 0.4}) {
     const OverlapErrors e = spherePlane(r, depthFraction * r, 16);
-    const double centroidTolerance = centroidToleranceOverDepth(depthFraction * r, r / 8);
-    record(fmt::format("geometry_overlap_sphere_plane_depth{}R", depthFraction), e, 1e-2,
-           centroidTolerance);
-    EXPECT_LE(e.volume, 1e-2) << depthFraction;
-    EXPECT_LE(e.area, 1e-2) << depthFraction;
-    EXPECT_LE(e.centroid, centroidTolerance) << depthFraction;
-    EXPECT_LE(e.normal, 1e-3) << depthFraction;
+    checkOverlap(fmt::format("geometry_overlap_sphere_plane_depth{}R", depthFraction), e,
+                 depthFraction * r, r, depthFraction);
   }
   std::vector<double> errors;
   for (double n : {8.0, 16.0, 32.0}) errors.push_back(spherePlane(r, 0.2 * r, n).volume);
