@@ -2,6 +2,7 @@
 #include "geometry/CtImport.h"
 
 #include <fmt/format.h>
+#include <openvdb/tools/Clip.h>
 #include <openvdb/tools/LevelSetUtil.h>
 #include <openvdb/tools/TopologyToLevelSet.h>
 #include <openvdb/tools/VolumeToMesh.h>
@@ -389,28 +390,43 @@ LevelSet segmentWall(SliceReader& reader, const SegmentationOptions& options,
   // band of halfWidth voxels at each face (the cut faces of the scan are not wall surface), per
   // volume of that inner box. (topologyToLevelSet's distance is only approximately unit-gradient,
   // so the smeared-delta area is not used here.)
+  // The mesh is built slab by slab along z (kSlab slices plus an overlap of 2 voxels on each
+  // side, clipped out of the level set), so its memory stays bounded by one slab: a whole porous
+  // wall meshed at once holds tens of millions of triangles. Each triangle is counted in the slab
+  // that contains its centroid.
+  constexpr int kSlab = 32;
   const double margin = options.halfWidthVoxels;
-  std::vector<openvdb::Vec3s> points;
-  std::vector<openvdb::Vec3I> triangles;
-  std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(*grid, points, triangles, quads, 0.0, 0.0);
-  auto index = [&](openvdb::Index32 i) {
-    const openvdb::Vec3d ijk = grid->transform().worldToIndex(openvdb::Vec3d(points[i]));
-    return Vec3(ijk.x(), ijk.y(), ijk.z());
-  };
   auto insideInner = [&](const Vec3& c) {
     for (int a = 0; a < 3; ++a)
       if (c[a] < margin - 0.5 || c[a] > info.dims[a] - 0.5 - margin) return false;
     return true;
   };
   double areaVoxels = 0;  // in voxel units^2
-  auto addTriangle = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
-    if (insideInner((a + b + c) / 3.0)) areaVoxels += 0.5 * (b - a).cross(c - a).norm();
-  };
-  for (const auto& t : triangles) addTriangle(index(t[0]), index(t[1]), index(t[2]));
-  for (const auto& q : quads) {
-    addTriangle(index(q[0]), index(q[1]), index(q[2]));
-    addTriangle(index(q[0]), index(q[2]), index(q[3]));
+  for (int z0 = 0; z0 < info.dims[2]; z0 += kSlab) {
+    const double zLo = z0 - 0.5, zHi = std::min(z0 + kSlab, info.dims[2]) - 0.5;
+    const openvdb::BBoxd slab(
+        grid->transform().indexToWorld(openvdb::Vec3d(-4, -4, z0 - 2.5)),
+        grid->transform().indexToWorld(openvdb::Vec3d(info.dims[0] + 4, info.dims[1] + 4,
+                                                      z0 + kSlab + 2.5)));
+    const auto part = openvdb::tools::clip(*grid, slab);
+    std::vector<openvdb::Vec3s> points;
+    std::vector<openvdb::Vec3I> triangles;
+    std::vector<openvdb::Vec4I> quads;
+    openvdb::tools::volumeToMesh(*part, points, triangles, quads, 0.0, 0.0);
+    auto index = [&](openvdb::Index32 i) {
+      const openvdb::Vec3d ijk = part->transform().worldToIndex(openvdb::Vec3d(points[i]));
+      return Vec3(ijk.x(), ijk.y(), ijk.z());
+    };
+    auto addTriangle = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+      const Vec3 centroid = (a + b + c) / 3.0;
+      if (centroid.z() >= zLo && centroid.z() < zHi && insideInner(centroid))
+        areaVoxels += 0.5 * (b - a).cross(c - a).norm();
+    };
+    for (const auto& t : triangles) addTriangle(index(t[0]), index(t[1]), index(t[2]));
+    for (const auto& q : quads) {
+      addTriangle(index(q[0]), index(q[1]), index(q[2]));
+      addTriangle(index(q[0]), index(q[2]), index(q[3]));
+    }
   }
   double innerVoxels = 1;
   for (int a = 0; a < 3; ++a) innerVoxels *= info.dims[a] - 2 * margin;
