@@ -236,6 +236,60 @@ openvdb::BoolGrid::Ptr takeSmallComponents(openvdb::BoolGrid& mask, std::size_t 
 
 }  // namespace
 
+namespace {
+
+class CropResampleReader final : public SliceReader {
+ public:
+  CropResampleReader(std::unique_ptr<SliceReader> in, const std::array<int, 3>& lo,
+                     const std::array<int, 3>& hi, int factor)
+      : in_(std::move(in)), lo_(lo), factor_(factor) {
+    const VolumeInfo& src = in_->info();
+    info_ = src;
+    if (factor < 1)
+      throw InputError(fmt::format("{}: resampling factor {} must be >= 1", src.source, factor));
+    for (int a = 0; a < 3; ++a) {
+      const int end = hi[a] > 0 ? hi[a] : src.dims[a];
+      if (lo[a] < 0 || end > src.dims[a] || end - lo[a] < factor)
+        throw InputError(fmt::format(
+            "{}: crop [{}, {}) along {} is empty or outside the volume's 0..{} voxels (or "
+            "thinner than the resampling factor {})",
+            src.source, lo[a], end, "xyz"[a], src.dims[a], factor));
+      info_.dims[a] = (end - lo[a]) / factor;
+    }
+    info_.voxelSize_m = src.voxelSize_m * factor;
+  }
+  const VolumeInfo& info() const override { return info_; }
+  void readSlice(int z, std::vector<std::uint16_t>& values) override {
+    const int nx = info_.dims[0], ny = info_.dims[1], srcNx = in_->info().dims[0];
+    std::vector<std::uint32_t> sum(size_t(nx) * ny, 0);
+    for (int dz = 0; dz < factor_; ++dz) {
+      in_->readSlice(lo_[2] + z * factor_ + dz, slice_);
+      for (int y = 0; y < ny * factor_; ++y)
+        for (int x = 0; x < nx * factor_; ++x)
+          sum[size_t(y / factor_) * nx + x / factor_] +=
+              slice_[size_t(lo_[1] + y) * srcNx + lo_[0] + x];
+    }
+    const std::uint32_t count = std::uint32_t(factor_) * factor_ * factor_;
+    values.resize(sum.size());
+    for (size_t i = 0; i < sum.size(); ++i) values[i] = std::uint16_t((sum[i] + count / 2) / count);
+  }
+
+ private:
+  std::unique_ptr<SliceReader> in_;
+  std::array<int, 3> lo_;
+  int factor_;
+  VolumeInfo info_;
+  std::vector<std::uint16_t> slice_;
+};
+
+}  // namespace
+
+std::unique_ptr<SliceReader> cropAndResample(std::unique_ptr<SliceReader> input,
+                                             const std::array<int, 3>& lo,
+                                             const std::array<int, 3>& hi, int factor) {
+  return std::make_unique<CropResampleReader>(std::move(input), lo, hi, factor);
+}
+
 std::unique_ptr<SliceReader> openVolume(const std::string& path, double voxelSize_m,
                                         double mhdSpacingUnit_m) {
   if (!fs::exists(path)) throw IoError(fmt::format("'{}' does not exist", path));

@@ -37,6 +37,14 @@ class SliceReader {
 std::unique_ptr<SliceReader> openVolume(const std::string& path, double voxelSize_m = 0,
                                         double mhdSpacingUnit_m = 1e-3);
 
+/// Crop and resampling of a volume, applied while streaming: the box [lo, hi) in voxels of the
+/// input (hi = 0 on an axis: to the end), then every `factor`^3 block averaged into one voxel
+/// (voxel size x factor). Slices are read one block of `factor` at a time, so memory stays at
+/// `factor` slices. Throws InputError for an empty box, a box outside the volume, or factor < 1.
+std::unique_ptr<SliceReader> cropAndResample(std::unique_ptr<SliceReader> input,
+                                             const std::array<int, 3>& lo,
+                                             const std::array<int, 3>& hi, int factor);
+
 /// Otsu's threshold (Otsu 1979, maximise the between-class variance w0 w1 (mu0 - mu1)^2) of a
 /// histogram; returns t such that values >= t form the upper class.
 int otsuThreshold(const std::vector<std::uint64_t>& histogram);

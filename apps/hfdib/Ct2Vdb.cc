@@ -1,6 +1,8 @@
 #include "apps/hfdib/Ct2Vdb.h"
 
+#include <array>
 #include <memory>
+#include <vector>
 #include <string>
 
 #include "engine/Errors.h"
@@ -16,6 +18,8 @@ std::function<int()> addCt2VdbCommand(CLI::App& app) {
     int threshold = -1, halfWidth = 3;
     bool solidDark = false;
     size_t minIsland = 0, minPore = 0;
+    std::vector<int> crop;
+    int resample = 1;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("ct2vdb", "Convert a CT scan of a porous wall to a VDB level set");
@@ -39,9 +43,19 @@ std::function<int()> addCt2VdbCommand(CLI::App& app) {
                   "Fill closed pores smaller than this many voxels (0: keep all)");
   cmd->add_option("--half-width", o->halfWidth, "Narrow-band half width in voxels")
       ->check(CLI::Range(1, 64));
+  cmd->add_option("--crop", o->crop, "Crop box x0 y0 z0 x1 y1 z1 in input voxels ([lo, hi))")
+      ->expected(6);
+  cmd->add_option("--resample", o->resample, "Average every F^3 voxels into one (F >= 1)")
+      ->check(CLI::Range(1, 64));
   return [cmd, o]() -> int {
     if (!*cmd) return -1;
     auto reader = openVolume(o->input, o->voxelSize, o->spacingUnit);
+    if (!o->crop.empty() || o->resample > 1) {
+      std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
+      if (!o->crop.empty())
+        for (int a = 0; a < 3; ++a) lo[a] = o->crop[a], hi[a] = o->crop[3 + a];
+      reader = cropAndResample(std::move(reader), lo, hi, o->resample);
+    }
     SegmentationOptions seg;
     seg.threshold = o->threshold;
     seg.solidIsBright = !o->solidDark;

@@ -66,3 +66,5 @@ add_test(NAME app_synthwall_ct2vdb COMMAND bash -c "set -e; rm -rf ${OUT}/sw; mk
   gen=$(grep -oE 'porosity [0-9.]+' ${OUT}/sw/gen.txt | head -1); grep -q \"$gen (voxels)\" ${OUT}/sw/imp.txt")
 set_tests_properties(app_synthwall_ct2vdb PROPERTIES LABELS app TIMEOUT 120)
 hfdib_app_test(synthwall_bad_porosity 2 "porosity" synthwall -o ${OUT}/x.tif --porosity 1.5)
+hfdib_app_test(ct2vdb_crop_resample 0 "32 x 32 x 32 voxels of 2e-06 m" ct2vdb ${PROJECT_SOURCE_DIR}/assets/ct/cordierite_200_12.tif --voxel-size 1e-6 --crop 8 8 8 72 72 72 --resample 2 -o @OUT@.vdb)
+hfdib_app_test(ct2vdb_bad_crop 2 "crop .* outside the volume" ct2vdb ${PROJECT_SOURCE_DIR}/assets/ct/cordierite_200_12.tif --voxel-size 1e-6 --crop 0 0 0 200 10 10 -o @OUT@.vdb)

@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
+#include "engine/Errors.h"
 #include "geometry/CtImport.h"
 #include "geometry/SyntheticWall.h"
 #include "tests/support/ValidationSummary.h"
@@ -64,3 +66,48 @@ void runSubstrate(const Substrate& sub) {
 
 TEST(GeometrySyntheticWall, CordieriteDieselFilter) { runSubstrate({"cordierite_200_12", 0.475, 13.5e-6}); }
 TEST(GeometrySyntheticWall, SiliconCarbideFilter) { runSubstrate({"sic", 0.47, 12e-6}); }
+
+TEST(GeometrySyntheticWall, CropAndResampleKeepPorosity) {
+  // Crop: the porosity of the cropped import must equal the pore fraction of the same box counted
+  // directly in the written slices (exact). Resampling x2: averaging 2^3 blocks and thresholding
+  // (majority) loses solid and pore features thinner than 2 voxels; for grains of 6 voxels radius
+  // that moves the porosity by a few per cent: within 0.03 of the full-resolution value.
+  SyntheticWallSpec spec;
+  spec.dims = {128, 128, 128};
+  spec.voxelSize_m = 1e-6;
+  spec.porosity = 0.5;
+  spec.meanPoreChord_m = 12e-6;
+  const std::string path = test::validationDir("synthetic_wall") + "/crop_resample.tif";
+  const double written = writeSyntheticWallTiff(path, spec);
+  WallReport full, cropped, coarse;
+  { auto r = openVolume(path, 1e-6); segmentWall(*r, {}, &full); }
+  {
+    auto r = cropAndResample(openVolume(path, 1e-6), {32, 32, 32}, {96, 96, 96}, 1);
+    EXPECT_EQ(r->info().dims[0], 64);
+    segmentWall(*r, {}, &cropped);
+  }
+  {
+    auto r = cropAndResample(openVolume(path, 1e-6), {0, 0, 0}, {0, 0, 0}, 2);
+    EXPECT_EQ(r->info().dims[2], 64);
+    EXPECT_DOUBLE_EQ(r->info().voxelSize_m, 2e-6);
+    segmentWall(*r, {}, &coarse);
+  }
+  std::printf("porosity: written %.4f, full %.4f, crop 64^3 %.4f, resampled x2 %.4f\n", written,
+              full.porosityVoxels, cropped.porosityVoxels, coarse.porosityVoxels);
+  ASSERT_TRUE(full.threshold > 40 && full.threshold <= 200);  // grey levels 40 (pore), 200
+  EXPECT_NEAR(full.porosityVoxels, written, 1e-12);  // the importer recovers the voxels exactly
+  double poreInBox = 0;
+  {
+    auto r = openVolume(path, 1e-6);
+    std::vector<std::uint16_t> slice;
+    for (int z = 32; z < 96; ++z) {
+      r->readSlice(z, slice);
+      for (int y = 32; y < 96; ++y)
+        for (int x = 32; x < 96; ++x) poreInBox += slice[size_t(y) * 128 + x] < full.threshold;
+    }
+  }
+  EXPECT_NEAR(cropped.porosityVoxels, poreInBox / (64.0 * 64 * 64), 1e-12);
+  EXPECT_NEAR(coarse.porosityVoxels, written, 0.03);
+  EXPECT_THROW(cropAndResample(openVolume(path, 1e-6), {0, 0, 100}, {10, 10, 200}, 1), InputError);
+  EXPECT_THROW(cropAndResample(openVolume(path, 1e-6), {0, 0, 0}, {0, 0, 0}, 0), InputError);
+}
