@@ -25,59 +25,131 @@ namespace {
 namespace fs = std::filesystem;
 
 /// raw + MetaImage header (https://itk.org/Wiki/ITK/MetaIO/Documentation).
-class MhdReader final : public SliceReader {
+/// Layout of a raw volume described by a detached header (.mhd or .nhdr).
+struct RawLayout {
+  std::array<int, 3> dims{0, 0, 0};
+  int bits = 8;
+  bool bigEndian = false;
+  double voxelSize_m = 0;
+  std::string raw;  // data file path
+};
+
+std::string trimmed(std::string s) {
+  s.erase(0, s.find_first_not_of(" \t\r"));
+  s.erase(s.find_last_not_of(" \t\r") + 1);
+  return s;
+}
+
+/// Header lines "key<sep>value" into a map (NRRD: ':'; MetaImage: '='); '#' starts a comment.
+std::map<std::string, std::string> readHeaderKeys(const std::string& header, char separator) {
+  std::ifstream in(header);
+  if (!in) throw IoError(fmt::format("cannot open '{}'", header));
+  std::map<std::string, std::string> keys;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] == '#') continue;
+    const auto sep = line.find(separator);
+    if (sep == std::string::npos) continue;
+    keys[trimmed(line.substr(0, sep))] = trimmed(line.substr(sep + 1));
+  }
+  return keys;
+}
+
+double isotropicSpacing(const std::string& header, const std::string& key,
+                        const std::string& text, double unit_m) {
+  std::string cleaned = text;
+  for (char& c : cleaned)
+    if (c == '(' || c == ')' || c == ',') c = ' ';
+  std::istringstream in(cleaned);
+  std::vector<double> v;
+  for (double x; in >> x;) v.push_back(x);
+  // "spacings: sx sy sz" or "space directions: (sx,0,0) (0,sy,0) (0,0,sz)"
+  double sx = 0, sy = 0, sz = 0;
+  if (v.size() == 3) sx = v[0], sy = v[1], sz = v[2];
+  if (v.size() == 9) sx = v[0], sy = v[4], sz = v[8];
+  if (sx <= 0 || std::abs(sx - sy) > 1e-6 * sx || std::abs(sx - sz) > 1e-6 * sx)
+    throw InputError(
+        fmt::format("'{}': {} '{}' must give three equal positive spacings", header, key, text));
+  return sx * unit_m;
+}
+
+RawLayout parseMhd(const std::string& header, double voxelSize_m, double spacingUnit_m) {
+  auto keys = readHeaderKeys(header, '=');
+  auto need = [&](const std::string& key) {
+    if (!keys.count(key)) throw InputError(fmt::format("'{}': missing key {}", header, key));
+    return keys[key];
+  };
+  RawLayout l;
+  if (need("NDims") != "3") throw InputError(fmt::format("'{}': NDims must be 3", header));
+  std::istringstream dims(need("DimSize"));
+  dims >> l.dims[0] >> l.dims[1] >> l.dims[2];
+  if (!dims || *std::min_element(l.dims.begin(), l.dims.end()) <= 0)
+    throw InputError(fmt::format("'{}': bad DimSize '{}'", header, keys["DimSize"]));
+  const std::string type = need("ElementType");
+  if (type == "MET_UCHAR")
+    l.bits = 8;
+  else if (type == "MET_USHORT")
+    l.bits = 16;
+  else
+    throw InputError(
+        fmt::format("'{}': unsupported ElementType {} (MET_UCHAR or MET_USHORT)", header, type));
+  l.bigEndian = keys["BinaryDataByteOrderMSB"] == "True" || keys["ElementByteOrderMSB"] == "True";
+  l.voxelSize_m = voxelSize_m > 0 ? voxelSize_m
+                                  : isotropicSpacing(header, "ElementSpacing",
+                                                     need("ElementSpacing"), spacingUnit_m);
+  const std::string dataFile = need("ElementDataFile");
+  if (dataFile == "LOCAL")
+    throw InputError(fmt::format(
+        "'{}': ElementDataFile LOCAL is not supported; use a separate raw file", header));
+  l.raw = (fs::path(header).parent_path() / dataFile).string();
+  return l;
+}
+
+/// NRRD with a detached header (.nhdr): type uchar/ushort, encoding raw, 3 dimensions.
+RawLayout parseNhdr(const std::string& header, double voxelSize_m, double spacingUnit_m) {
+  auto keys = readHeaderKeys(header, ':');
+  auto need = [&](const std::string& key) {
+    if (!keys.count(key)) throw InputError(fmt::format("'{}': missing field '{}'", header, key));
+    return keys[key];
+  };
+  RawLayout l;
+  if (need("dimension") != "3") throw InputError(fmt::format("'{}': dimension must be 3", header));
+  std::istringstream dims(need("sizes"));
+  dims >> l.dims[0] >> l.dims[1] >> l.dims[2];
+  if (!dims || *std::min_element(l.dims.begin(), l.dims.end()) <= 0)
+    throw InputError(fmt::format("'{}': bad sizes '{}'", header, keys["sizes"]));
+  const std::string type = need("type");
+  if (type == "uchar" || type == "unsigned char" || type == "uint8" || type == "uint8_t")
+    l.bits = 8;
+  else if (type == "ushort" || type == "unsigned short" || type == "uint16" || type == "uint16_t")
+    l.bits = 16;
+  else
+    throw InputError(fmt::format("'{}': unsupported type '{}' (uchar or ushort)", header, type));
+  if (need("encoding") != "raw")
+    throw InputError(
+        fmt::format("'{}': unsupported encoding '{}' (raw only)", header, keys["encoding"]));
+  l.bigEndian = keys.count("endian") && keys["endian"] == "big";
+  if (voxelSize_m > 0) {
+    l.voxelSize_m = voxelSize_m;
+  } else if (keys.count("spacings")) {
+    l.voxelSize_m = isotropicSpacing(header, "spacings", keys["spacings"], spacingUnit_m);
+  } else {
+    l.voxelSize_m =
+        isotropicSpacing(header, "space directions", need("space directions"), spacingUnit_m);
+  }
+  const std::string dataFile = keys.count("data file") ? keys["data file"] : need("datafile");
+  l.raw = (fs::path(header).parent_path() / dataFile).string();
+  return l;
+}
+
+/// A raw volume (8- or 16-bit, either byte order) streamed slice by slice.
+class RawReader final : public SliceReader {
  public:
-  MhdReader(const std::string& header, double voxelSize_m, double spacingUnit_m) {
-    std::ifstream in(header);
-    if (!in) throw IoError(fmt::format("cannot open '{}'", header));
-    std::map<std::string, std::string> keys;
-    for (std::string line; std::getline(in, line);) {
-      const auto eq = line.find('=');
-      if (eq == std::string::npos) continue;
-      auto trim = [](std::string s) {
-        s.erase(0, s.find_first_not_of(" \t\r"));
-        s.erase(s.find_last_not_of(" \t\r") + 1);
-        return s;
-      };
-      keys[trim(line.substr(0, eq))] = trim(line.substr(eq + 1));
-    }
-    auto need = [&](const std::string& key) {
-      if (!keys.count(key)) throw InputError(fmt::format("'{}': missing key {}", header, key));
-      return keys[key];
-    };
-    if (need("NDims") != "3") throw InputError(fmt::format("'{}': NDims must be 3", header));
-    std::istringstream dims(need("DimSize"));
-    dims >> info_.dims[0] >> info_.dims[1] >> info_.dims[2];
-    if (!dims || *std::min_element(info_.dims.begin(), info_.dims.end()) <= 0)
-      throw InputError(fmt::format("'{}': bad DimSize '{}'", header, keys["DimSize"]));
-    const std::string type = need("ElementType");
-    if (type == "MET_UCHAR")
-      info_.bitsPerSample = 8;
-    else if (type == "MET_USHORT")
-      info_.bitsPerSample = 16;
-    else
-      throw InputError(
-          fmt::format("'{}': unsupported ElementType {} (MET_UCHAR or MET_USHORT)", header, type));
-    bigEndian_ = keys["BinaryDataByteOrderMSB"] == "True" || keys["ElementByteOrderMSB"] == "True";
-    info_.voxelSize_m = voxelSize_m;
-    if (!(voxelSize_m > 0)) {
-      std::istringstream spacing(need("ElementSpacing"));
-      double sx = 0, sy = 0, sz = 0;
-      spacing >> sx >> sy >> sz;
-      if (!spacing || sx <= 0 || std::abs(sx - sy) > 1e-6 * sx || std::abs(sx - sz) > 1e-6 * sx)
-        throw InputError(
-            fmt::format("'{}': ElementSpacing '{}' must be three equal positive values", header,
-                        keys["ElementSpacing"]));
-      info_.voxelSize_m = sx * spacingUnit_m;
-    }
-    const std::string dataFile = need("ElementDataFile");
-    if (dataFile == "LOCAL")
-      throw InputError(
-          fmt::format("'{}': ElementDataFile LOCAL is not "
-                      "supported; use a separate raw file",
-                      header));
-    raw_ = (fs::path(header).parent_path() / dataFile).string();
+  RawReader(const std::string& header, const RawLayout& layout) : raw_(layout.raw) {
+    info_.dims = layout.dims;
+    info_.bitsPerSample = layout.bits;
+    info_.voxelSize_m = layout.voxelSize_m;
     info_.source = raw_;
+    bigEndian_ = layout.bigEndian;
     const std::uintmax_t expected =
         std::uintmax_t(info_.dims[0]) * info_.dims[1] * info_.dims[2] * (info_.bitsPerSample / 8);
     if (!fs::exists(raw_))
@@ -85,10 +157,9 @@ class MhdReader final : public SliceReader {
     const std::uintmax_t size = fs::file_size(raw_);
     if (size != expected)
       throw InputError(fmt::format(
-          "'{}': header says {}x{}x{} x {} bytes = {} bytes, but '{}' has {} "
-          "bytes ({})",
-          header, info_.dims[0], info_.dims[1], info_.dims[2], info_.bitsPerSample / 8, expected,
-          raw_, size, size < expected ? "truncated" : "header and file size disagree"));
+          "'{}': header says {}x{}x{} x {} bytes = {} bytes, but '{}' has {} bytes ({})", header,
+          info_.dims[0], info_.dims[1], info_.dims[2], info_.bitsPerSample / 8, expected, raw_,
+          size, size < expected ? "truncated" : "header and file size disagree"));
     file_.open(raw_, std::ios::binary);
     if (!file_) throw IoError(fmt::format("cannot open '{}'", raw_));
   }
@@ -310,9 +381,11 @@ std::unique_ptr<SliceReader> openVolume(const std::string& path, double voxelSiz
   if (isTiff(path))
     return std::make_unique<TiffReader>(std::vector<std::string>{path}, voxelSize_m);
   if (fs::path(path).extension() == ".mhd")
-    return std::make_unique<MhdReader>(path, voxelSize_m, mhdSpacingUnit_m);
-  throw InputError(
-      fmt::format("'{}': unsupported volume (a folder of TIFF slices, .tif/.tiff, .mhd)", path));
+    return std::make_unique<RawReader>(path, parseMhd(path, voxelSize_m, mhdSpacingUnit_m));
+  if (fs::path(path).extension() == ".nhdr")
+    return std::make_unique<RawReader>(path, parseNhdr(path, voxelSize_m, mhdSpacingUnit_m));
+  throw InputError(fmt::format(
+      "'{}': unsupported volume (a folder of TIFF slices, .tif/.tiff, .mhd or .nhdr)", path));
 }
 
 int otsuThreshold(const std::vector<std::uint64_t>& histogram) {

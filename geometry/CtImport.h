@@ -28,8 +28,9 @@ class SliceReader {
   virtual void readSlice(int z, std::vector<std::uint16_t>& values) = 0;
 };
 
-/// Opens a volume: a folder of .tif/.tiff slices (sorted by name), a multi-page .tif/.tiff, or a
-/// .mhd header with its raw file (MET_UCHAR or MET_USHORT, either byte order). voxelSize_m > 0
+/// Opens a volume: a folder of .tif/.tiff slices (sorted by name), a multi-page .tif/.tiff, a
+/// .mhd header with its raw file (MET_UCHAR or MET_USHORT, either byte order), or a detached NRRD
+/// header .nhdr (type uchar/ushort, encoding raw, spacings or space directions). voxelSize_m > 0
 /// overrides the header; .mhd ElementSpacing is read in mhdSpacingUnit_m (MetaImage files from
 /// scanners are in mm). TIFF has no reliable spacing: voxelSize_m is then required.
 /// Throws InputError (slices of different sizes, header and file size disagree, truncated file,

@@ -47,7 +47,7 @@ set_tests_properties(app_restart_wrong_grid PROPERTIES DEPENDS app_restart)
 # pi 6^2 / 24^2 = 0.196 up to the voxel staircase), and its bad inputs.
 add_test(NAME app_ct2vdb COMMAND bash -c "set -e; rm -rf ${OUT}/ct; python3 ${CMAKE_CURRENT_SOURCE_DIR}/make_ct.py ${OUT}/ct; \
   ${HFDIB_BIN} ct2vdb ${OUT}/ct/wall.mhd -o ${OUT}/ct/wall.vdb 2>&1 | tee ${OUT}/ct/log.txt; \
-  test -s ${OUT}/ct/wall.vdb; grep -Eq 'porosity 0\\.(19|20)[0-9]* \\(voxels\\)' ${OUT}/ct/log.txt")
+  test -s ${OUT}/ct/wall.vdb; grep -Eq 'porosity 0\\.(19|20)[0-9]* \\(voxels\\)' ${OUT}/ct/log.txt;   ${HFDIB_BIN} ct2vdb ${OUT}/ct/wall.nhdr -o ${OUT}/ct/wall_nrrd.vdb 2>&1 | tee ${OUT}/ct/log_nrrd.txt;   p=$(grep -oE 'porosity [0-9.]+ \\(voxels\\)' ${OUT}/ct/log.txt); grep -q \"$p\" ${OUT}/ct/log_nrrd.txt;   grep -q '24 x 24 x 24 voxels of 1e-05 m' ${OUT}/ct/log_nrrd.txt")
 set_tests_properties(app_ct2vdb PROPERTIES LABELS app TIMEOUT 120)
 hfdib_app_test(ct2vdb_missing 4 "cannot open|does not exist|not found" ct2vdb ${OUT}/nonexistent.mhd -o ${OUT}/x.vdb)
 hfdib_app_test(ct2vdb_no_output 2 "output" ct2vdb ${OUT}/nonexistent.mhd)

@@ -18,3 +18,6 @@ with open(os.path.join(out, "wall.raw"), "wb") as f:
 with open(os.path.join(out, "wall.mhd"), "w") as f:
     f.write("ObjectType = Image\nNDims = 3\nDimSize = 24 24 24\nElementType = MET_UCHAR\n"
             "ElementSpacing = 0.01 0.01 0.01\nElementDataFile = wall.raw\n")
+with open(os.path.join(out, "wall.nhdr"), "w") as f:
+    f.write("NRRD0004\n# detached NRRD header for the same raw data\ntype: uchar\ndimension: 3\n"
+            "sizes: 24 24 24\nspacings: 0.01 0.01 0.01\nencoding: raw\ndata file: wall.raw\n")
