@@ -51,13 +51,11 @@ std::shared_ptr<BlockTopology> BlockTopology::build(
 
   topo->flags_.assign(topo->cellCount(), 0);
   for (auto it = fluid.tree().cbeginLeaf(); it; ++it) {
-    const auto o = it->origin();
     for (auto v = it->cbeginValueOn(); v; ++v) {
       const auto c = v.getCoord();
       const int64_t idx = topo->cellIndex(c.x(), c.y(), c.z());
       topo->flags_[idx] |= kFluid;
     }
-    (void)o;
   }
   topo->fluidCount_ = fluid.tree().activeVoxelCount();
   return topo;

@@ -32,7 +32,6 @@ MacGrid::MacGrid(std::shared_ptr<const BlockTopology> topo,
     : topo_(std::move(topo)), faces_(faces), vanLeer_(vanLeer) {
   const BlockTopology& t = *topo_;
   const size_t n = t.cellCount();
-  const auto cells = t.cells();
   for (int a = 0; a < 3; ++a) {
     kind_[a].assign(n, kInactive);
     lapDiag_[a].assign(n, 0);
@@ -91,7 +90,6 @@ MacGrid::MacGrid(std::shared_ptr<const BlockTopology> topo,
       if (wall != 0) lapWall_[a].push_back({int64_t(c), wall});
     }
   }
-  (void)cells;
   t.halo(1);
   t.halo(2);
   buildWallStencils();

@@ -182,7 +182,7 @@ PoissonMultigrid::PoissonMultigrid(std::shared_ptr<const BlockTopology> fine,
                             std::to_string(nu) + " unknowns)");
   }
   r_.assign(fine->cellCount(), 0.0);
-  z_ = p_ = q_ = b_ = r_;
+  p_ = q_ = b_ = r_;
 }
 
 namespace {
@@ -349,13 +349,6 @@ void PoissonMultigrid::removeMean(std::vector<double>& v) const {
   });
 }
 
-void PoissonMultigrid::precondition(const std::vector<double>& r, std::vector<double>& z) {
-  double mean = 0;
-  preconditionDot(r, mean);
-  const Level& L = *levels_[0];
-  forEachIndex(z.size(), [&](size_t c) { z[c] = L.diag[c] > 0 ? double(L.x[c]) - mean : 0.0; });
-}
-
 double PoissonMultigrid::preconditionDot(const std::vector<double>& r, double& mean) {
   Level& L = *levels_[0];
   // b = r in single precision, fused with the first (zero-guess) Jacobi sweep.
@@ -439,7 +432,7 @@ PoissonSolveStats PoissonMultigrid::solve(const std::vector<double>& bIn, std::v
 }
 
 size_t PoissonMultigrid::memoryBytes() const {
-  size_t bytes = (r_.size() + z_.size() + p_.size() + q_.size() + b_.size()) * 8;
+  size_t bytes = (r_.size() + p_.size() + q_.size() + b_.size()) * 8;
   for (const auto& l : levels_) {
     bytes += l->diag.size() * 4 + (l->x.size() + l->b.size() + l->r.size() + l->tmp.size()) * 4;
     bytes += (l->prolongSrc.size() + l->restrictSrc.size()) * 4;

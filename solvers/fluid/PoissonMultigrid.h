@@ -41,8 +41,6 @@ class PoissonMultigrid {
   void apply(const std::vector<double>& x, std::vector<double>& y) const;
   /// y = A x and returns x . y (fused for the CG step).
   double applyDot(const std::vector<double>& x, std::vector<double>& y) const;
-  /// z = M^-1 r: one V-cycle from a zero guess.
-  void precondition(const std::vector<double>& r, std::vector<double>& z);
 
   bool singular() const { return singular_; }
   int levelCount() const { return int(levels_.size()); }
@@ -65,7 +63,7 @@ class PoissonMultigrid {
   std::unique_ptr<CoarseSolver> coarse_;
   std::array<bool, 6> open_{};
   bool singular_ = false;
-  std::vector<double> r_, z_, p_, q_, b_;  // CG work vectors on the finest level
+  std::vector<double> r_, p_, q_, b_;  // CG work vectors on the finest level
 };
 
 }  // namespace hfdib

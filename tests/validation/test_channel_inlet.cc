@@ -23,7 +23,7 @@ TEST(ChannelInletOutlet, MassConservationAndDevelopedProfile) {
                            fmt::format("domain.size=[4.0,1.0,{:.17g}]", 8 * h),
                            "boundary.x_min.type=inlet", "boundary.x_min.velocity=[1.0,0,0]",
                            "boundary.x_max.type=outlet", "boundary.y_max.velocity=[0,0,0]",
-                           "fluid.viscosity=0.1", "pressure.tolerance=1e-10",
+                           fmt::format("fluid.viscosity={}", nu), "pressure.tolerance=1e-10",
                            "momentum.tolerance=1e-10"}));
   // Steady well before t = 20 (a run to t = 20 gives the same figures to 5 digits).
   const auto r = advance(s, 20.0, U, 0.5, 10.0, 0, 1e-9);
