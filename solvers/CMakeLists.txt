@@ -4,6 +4,7 @@ add_library(hfdib_solvers
   fluid/MacGrid.cc
   fluid/FluidSolver.cc
   fluid/FluidParameters.cc
+  RunLoop.cc
   Simulation.cc
 )
 target_include_directories(hfdib_solvers PUBLIC ${PROJECT_SOURCE_DIR})

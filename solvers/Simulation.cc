@@ -13,8 +13,8 @@
 #include "engine/Output.h"
 #include "engine/RunControl.h"
 #include "engine/Version.h"
+#include "solvers/RunLoop.h"
 #include "solvers/fluid/FluidSolver.h"
-#include "solvers/fluid/ParallelOps.h"
 
 namespace hfdib {
 namespace fs = std::filesystem;
@@ -28,11 +28,10 @@ ParameterSet makeParameterSet() {
 
 namespace {
 
-double referenceSpeed(const FluidCase& c, const FluidSolver& s) {
+double referenceSpeed(const FluidCase& c, const Vec3d& m) {
   double u = c.initial == "rest" ? 0.0 : c.initialVelocity;
   for (const auto& f : c.faces)
     for (double v : f.velocity) u = std::max(u, std::abs(v));
-  const Vec3d m = s.mac().maxVelocity(s.velocity());
   u = std::max({u, m[0], m[1], m[2]});
   return u > 0 ? u : 1.0;
 }
@@ -145,32 +144,6 @@ class SeriesWriter {
   std::vector<int> wallFaces_;
 };
 
-/// Steadiness max|u(n+1) - u(n)| h / (dt U^2), measured against the previous step's velocity.
-class SteadyMonitor {
- public:
-  explicit SteadyMonitor(const FluidSolver& s) : previous_(s.velocity()) {}
-  double update(const FluidSolver& s, double dt, double U) {
-    double change = 0;
-    for (int a = 0; a < 3; ++a)
-      change = std::max(change, parallelMax(previous_[a].size(), [&](size_t c) {
-                          return std::abs(s.velocity()[a][c] - previous_[a][c]);
-                        }));
-    previous_ = s.velocity();
-    return change / dt * s.topology().voxelSize() / (U * U);
-  }
-
- private:
-  FaceField previous_;
-};
-
-double chooseTimeStep(const FluidSolver& s, const TimeControl& tc) {
-  const double remaining = tc.endTime - s.time();
-  double dt = tc.dtFixed > 0 ? tc.dtFixed : s.stableTimeStep(tc.cfl, tc.diffusionMax);
-  dt = std::min({dt, tc.dtMax, remaining});
-  if (!std::isfinite(dt)) dt = std::min(tc.dtMax, remaining);
-  return dt;
-}
-
 /// One step; a NaN/Inf or a failed solve stops the run naming the step, field and last output.
 void stepChecked(FluidSolver& s, double dt, const std::string& lastGood) {
   try {
@@ -217,7 +190,7 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
                 double(solver.memoryBytes()) / double(topo.fluidCount()));
   if (options.dryRun) {
     logger().info("dry run: case is valid; first time step would be {:.4g} s",
-                  chooseTimeStep(solver, tc));
+                  chooseTimeStep(solver, tc, solver.maxVelocity()));
     return summary;
   }
 
@@ -234,13 +207,15 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
   auto lastCheckpoint = std::chrono::steady_clock::now();
   std::string lastGood = "none";
   const double h = fc.voxelSize;
+  Vec3d maxVel = solver.maxVelocity();  // one scan per step, shared by dt, CFL and U
   while (!(tc.maxSteps > 0 && solver.stepCount() >= tc.maxSteps) &&
          tc.endTime - solver.time() > 1e-12 * std::max(1.0, tc.endTime)) {
-    const double dt = chooseTimeStep(solver, tc);
-    const double cfl = solver.cflNumber(dt);
+    const double dt = chooseTimeStep(solver, tc, maxVel);
+    const double cfl = solver.cflNumber(dt, maxVel);
     stepChecked(solver, dt, lastGood);
+    maxVel = solver.maxVelocity();
     const StepStats& st = solver.lastStep();
-    const double U = referenceSpeed(fc, solver);
+    const double U = referenceSpeed(fc, maxVel);
     if (solver.stepCount() % oc.seriesEvery == 0) series.append(solver, dt, cfl, U);
     if (solver.stepCount() % oc.progressEvery == 0)
       progress.report(solver.stepCount(), solver.time(), dt, cfl, st.maxDivergence * h / U,

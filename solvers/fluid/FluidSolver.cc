@@ -246,17 +246,15 @@ const StepStats& FluidSolver::step(double dt) {
   return stats_;
 }
 
-double FluidSolver::stableTimeStep(double cfl, double diffusionMax) const {
+double FluidSolver::stableTimeStep(double cfl, double diffusionMax, const Vec3d& m) const {
   const double h = topo_->voxelSize();
-  const Vec3d m = mac_.maxVelocity(u_);
   const double speed = m[0] + m[1] + m[2];
   double dt = speed > 0 ? cfl * h / speed : std::numeric_limits<double>::infinity();
   if (case_.viscosity > 0) dt = std::min(dt, diffusionMax * h * h / case_.viscosity);
   return dt;
 }
 
-double FluidSolver::cflNumber(double dt) const {
-  const Vec3d m = mac_.maxVelocity(u_);
+double FluidSolver::cflNumber(double dt, const Vec3d& m) const {
   return dt * (m[0] + m[1] + m[2]) / topo_->voxelSize();
 }
 

@@ -31,10 +31,13 @@ class FluidSolver {
   /// Advances the flow by dt seconds. Throws SimulationError if a linear solve fails.
   const StepStats& step(double dt);
 
-  /// Largest stable/accurate step: advective CFL number cfl, viscous number nu dt / h^2 <= dMax.
-  double stableTimeStep(double cfl, double diffusionMax) const;
+  /// Largest |u_a| over active faces and boundary speeds, per component (m/s).
+  Vec3d maxVelocity() const { return mac_.maxVelocity(u_); }
+  /// Largest stable/accurate step: advective CFL number cfl, viscous number nu dt / h^2 <= dMax,
+  /// for velocity maxima maxVel (from maxVelocity()).
+  double stableTimeStep(double cfl, double diffusionMax, const Vec3d& maxVel) const;
   /// CFL number of a step dt: dt (|u|max + |v|max + |w|max) / h.
-  double cflNumber(double dt) const;
+  double cflNumber(double dt, const Vec3d& maxVel) const;
 
   /// Sets the velocity on unknown faces from a function of position (m) and component, then
   /// computes the consistent initial pressure.

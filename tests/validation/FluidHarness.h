@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <string>
 
+#include "solvers/RunLoop.h"
 #include "solvers/Simulation.h"
 #include "solvers/fluid/FluidSolver.h"
 
@@ -24,18 +25,23 @@ struct AdvanceResult {
   int maxPressureIterations = 0;
 };
 
-/// Advances to endTime (dtFixed > 0: fixed steps; else CFL/viscous-number limited). Stops early
-/// when max|du| * h / (dt U^2) < steadyTolerance (if > 0).
+/// Advances to endTime with the time-step rule of `hfdib run` (dtFixed > 0: fixed steps; else
+/// CFL/viscous-number limited). Stops early when the steadiness max|du| h / (dt U^2) drops below
+/// steadyTolerance (if > 0), measured as `hfdib run` does.
 inline AdvanceResult advance(FluidSolver& s, double endTime, double velocityScale, double cfl,
                              double diffusionMax, double dtFixed = 0, double steadyTolerance = 0,
                              long progressEvery = 0) {
   AdvanceResult r;
   const auto start = std::chrono::steady_clock::now();
   const double h = s.topology().voxelSize();
-  FaceField prev = s.velocity();
+  TimeControl tc;
+  tc.endTime = endTime;
+  tc.cfl = cfl;
+  tc.diffusionMax = diffusionMax;
+  tc.dtFixed = dtFixed;
+  SteadyMonitor steady(s);
   while (s.time() < endTime * (1 - 1e-12)) {
-    double dt = dtFixed > 0 ? dtFixed : s.stableTimeStep(cfl, diffusionMax);
-    dt = std::min(dt, endTime - s.time());
+    const double dt = chooseTimeStep(s, tc, s.maxVelocity());
     const StepStats& st = s.step(dt);
     ++r.steps;
     r.maxDivergenceScaled = std::max(r.maxDivergenceScaled, st.maxDivergence * h / velocityScale);
@@ -44,15 +50,10 @@ inline AdvanceResult advance(FluidSolver& s, double endTime, double velocityScal
       std::printf("  step %ld t %.4f dt %.3e p-iter %d\n", r.steps, s.time(), dt,
                   st.pressureIterations);
     if (steadyTolerance > 0) {
-      double change = 0;
-      for (int a = 0; a < 3; ++a)
-        for (size_t c = 0; c < prev[a].size(); ++c)
-          change = std::max(change, std::abs(s.velocity()[a][c] - prev[a][c]));
-      prev = s.velocity();
-      if (change * h / (dt * velocityScale * velocityScale) < steadyTolerance) break;
+      const double steadiness = steady.update(s, dt, velocityScale);
       if (progressEvery > 0 && r.steps % progressEvery == 0)
-        std::printf("  steadiness %.3e (stops below %.1e)\n",
-                    change * h / (dt * velocityScale * velocityScale), steadyTolerance);
+        std::printf("  steadiness %.3e (stops below %.1e)\n", steadiness, steadyTolerance);
+      if (steadiness < steadyTolerance) break;
     }
   }
   r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

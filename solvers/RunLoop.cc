@@ -1,0 +1,28 @@
+#include "solvers/RunLoop.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "solvers/fluid/ParallelOps.h"
+
+namespace hfdib {
+
+double chooseTimeStep(const FluidSolver& s, const TimeControl& tc, const Vec3d& maxVel) {
+  const double remaining = tc.endTime - s.time();
+  double dt = tc.dtFixed > 0 ? tc.dtFixed : s.stableTimeStep(tc.cfl, tc.diffusionMax, maxVel);
+  dt = std::min({dt, tc.dtMax, remaining});
+  if (!std::isfinite(dt)) dt = std::min(tc.dtMax, remaining);
+  return dt;
+}
+
+double SteadyMonitor::update(const FluidSolver& s, double dt, double U) {
+  double change = 0;
+  for (int a = 0; a < 3; ++a)
+    change = std::max(change, parallelMax(previous_[a].size(), [&](size_t c) {
+                        return std::abs(s.velocity()[a][c] - previous_[a][c]);
+                      }));
+  previous_ = s.velocity();
+  return change / dt * s.topology().voxelSize() / (U * U);
+}
+
+}  // namespace hfdib

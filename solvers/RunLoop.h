@@ -1,0 +1,24 @@
+#pragma once
+// Pieces of the time loop shared by `hfdib run` (solvers/Simulation.cc) and the validation
+// harness (tests/validation/FluidHarness.h), so that both advance a case the same way.
+#include "engine/RunControl.h"
+#include "solvers/fluid/FluidSolver.h"
+
+namespace hfdib {
+
+/// The next time step: time.dt_fixed, or the CFL / viscous-number limit for the velocity maxima
+/// maxVel (FluidSolver::maxVelocity()), capped by time.dt_max and the time left to time.end.
+double chooseTimeStep(const FluidSolver& s, const TimeControl& tc, const Vec3d& maxVel);
+
+/// Steadiness max |u(n+1) - u(n)| h / (dt U^2), measured against the previous step's velocity.
+class SteadyMonitor {
+ public:
+  explicit SteadyMonitor(const FluidSolver& s) : previous_(s.velocity()) {}
+  /// Call after each step of size dt; U is the reference speed.
+  double update(const FluidSolver& s, double dt, double U);
+
+ private:
+  FaceField previous_;
+};
+
+}  // namespace hfdib
