@@ -40,19 +40,41 @@ std::string trimmed(std::string s) {
   return s;
 }
 
-/// Header lines "key<sep>value" into a map (NRRD: ':'; MetaImage: '='); '#' starts a comment.
-std::map<std::string, std::string> readHeaderKeys(const std::string& header, char separator) {
-  std::ifstream in(header);
-  if (!in) throw IoError(fmt::format("cannot open '{}'", header));
-  std::map<std::string, std::string> keys;
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line[0] == '#') continue;
-    const auto sep = line.find(separator);
-    if (sep == std::string::npos) continue;
-    keys[trimmed(line.substr(0, sep))] = trimmed(line.substr(sep + 1));
+/// The "key<sep>value" lines of a detached header (NRRD: ':'; MetaImage: '='), '#' comments.
+struct HeaderKeys {
+  std::string header;
+  std::map<std::string, std::string> values;
+
+  HeaderKeys(const std::string& path, char separator) : header(path) {
+    std::ifstream in(path);
+    if (!in) throw IoError(fmt::format("cannot open '{}'", path));
+    for (std::string line; std::getline(in, line);) {
+      if (!line.empty() && line[0] == '#') continue;
+      const auto sep = line.find(separator);
+      if (sep == std::string::npos) continue;
+      values[trimmed(line.substr(0, sep))] = trimmed(line.substr(sep + 1));
+    }
   }
-  return keys;
-}
+  bool has(const std::string& key) const { return values.count(key) > 0; }
+  /// The value of key (empty if absent).
+  std::string get(const std::string& key) const { return has(key) ? values.at(key) : ""; }
+  /// The value of a required key; InputError naming the header and key if absent.
+  const std::string& need(const std::string& key) const {
+    if (!has(key)) throw InputError(fmt::format("'{}': missing key '{}'", header, key));
+    return values.at(key);
+  }
+  /// Three positive voxel counts from a 3-dimensional header (dimension key must read "3").
+  std::array<int, 3> dims(const std::string& dimensionKey, const std::string& sizesKey) const {
+    if (need(dimensionKey) != "3")
+      throw InputError(fmt::format("'{}': {} must be 3", header, dimensionKey));
+    std::array<int, 3> d{0, 0, 0};
+    std::istringstream in(need(sizesKey));
+    in >> d[0] >> d[1] >> d[2];
+    if (!in || *std::min_element(d.begin(), d.end()) <= 0)
+      throw InputError(fmt::format("'{}': bad {} '{}'", header, sizesKey, get(sizesKey)));
+    return d;
+  }
+};
 
 double isotropicSpacing(const std::string& header, const std::string& key,
                         const std::string& text, double unit_m) {
@@ -73,18 +95,10 @@ double isotropicSpacing(const std::string& header, const std::string& key,
 }
 
 RawLayout parseMhd(const std::string& header, double voxelSize_m, double spacingUnit_m) {
-  auto keys = readHeaderKeys(header, '=');
-  auto need = [&](const std::string& key) {
-    if (!keys.count(key)) throw InputError(fmt::format("'{}': missing key {}", header, key));
-    return keys[key];
-  };
+  const HeaderKeys keys(header, '=');
   RawLayout l;
-  if (need("NDims") != "3") throw InputError(fmt::format("'{}': NDims must be 3", header));
-  std::istringstream dims(need("DimSize"));
-  dims >> l.dims[0] >> l.dims[1] >> l.dims[2];
-  if (!dims || *std::min_element(l.dims.begin(), l.dims.end()) <= 0)
-    throw InputError(fmt::format("'{}': bad DimSize '{}'", header, keys["DimSize"]));
-  const std::string type = need("ElementType");
+  l.dims = keys.dims("NDims", "DimSize");
+  const std::string type = keys.need("ElementType");
   if (type == "MET_UCHAR")
     l.bits = 8;
   else if (type == "MET_USHORT")
@@ -92,11 +106,12 @@ RawLayout parseMhd(const std::string& header, double voxelSize_m, double spacing
   else
     throw InputError(
         fmt::format("'{}': unsupported ElementType {} (MET_UCHAR or MET_USHORT)", header, type));
-  l.bigEndian = keys["BinaryDataByteOrderMSB"] == "True" || keys["ElementByteOrderMSB"] == "True";
+  l.bigEndian = keys.get("BinaryDataByteOrderMSB") == "True" ||
+                keys.get("ElementByteOrderMSB") == "True";
   l.voxelSize_m = voxelSize_m > 0 ? voxelSize_m
                                   : isotropicSpacing(header, "ElementSpacing",
-                                                     need("ElementSpacing"), spacingUnit_m);
-  const std::string dataFile = need("ElementDataFile");
+                                                     keys.need("ElementSpacing"), spacingUnit_m);
+  const std::string dataFile = keys.need("ElementDataFile");
   if (dataFile == "LOCAL")
     throw InputError(fmt::format(
         "'{}': ElementDataFile LOCAL is not supported; use a separate raw file", header));
@@ -106,37 +121,30 @@ RawLayout parseMhd(const std::string& header, double voxelSize_m, double spacing
 
 /// NRRD with a detached header (.nhdr): type uchar/ushort, encoding raw, 3 dimensions.
 RawLayout parseNhdr(const std::string& header, double voxelSize_m, double spacingUnit_m) {
-  auto keys = readHeaderKeys(header, ':');
-  auto need = [&](const std::string& key) {
-    if (!keys.count(key)) throw InputError(fmt::format("'{}': missing field '{}'", header, key));
-    return keys[key];
-  };
+  const HeaderKeys keys(header, ':');
   RawLayout l;
-  if (need("dimension") != "3") throw InputError(fmt::format("'{}': dimension must be 3", header));
-  std::istringstream dims(need("sizes"));
-  dims >> l.dims[0] >> l.dims[1] >> l.dims[2];
-  if (!dims || *std::min_element(l.dims.begin(), l.dims.end()) <= 0)
-    throw InputError(fmt::format("'{}': bad sizes '{}'", header, keys["sizes"]));
-  const std::string type = need("type");
+  l.dims = keys.dims("dimension", "sizes");
+  const std::string type = keys.need("type");
   if (type == "uchar" || type == "unsigned char" || type == "uint8" || type == "uint8_t")
     l.bits = 8;
   else if (type == "ushort" || type == "unsigned short" || type == "uint16" || type == "uint16_t")
     l.bits = 16;
   else
     throw InputError(fmt::format("'{}': unsupported type '{}' (uchar or ushort)", header, type));
-  if (need("encoding") != "raw")
+  if (keys.need("encoding") != "raw")
     throw InputError(
-        fmt::format("'{}': unsupported encoding '{}' (raw only)", header, keys["encoding"]));
-  l.bigEndian = keys.count("endian") && keys["endian"] == "big";
+        fmt::format("'{}': unsupported encoding '{}' (raw only)", header, keys.get("encoding")));
+  l.bigEndian = keys.get("endian") == "big";
   if (voxelSize_m > 0) {
     l.voxelSize_m = voxelSize_m;
-  } else if (keys.count("spacings")) {
-    l.voxelSize_m = isotropicSpacing(header, "spacings", keys["spacings"], spacingUnit_m);
+  } else if (keys.has("spacings")) {
+    l.voxelSize_m = isotropicSpacing(header, "spacings", keys.get("spacings"), spacingUnit_m);
   } else {
-    l.voxelSize_m =
-        isotropicSpacing(header, "space directions", need("space directions"), spacingUnit_m);
+    l.voxelSize_m = isotropicSpacing(header, "space directions", keys.need("space directions"),
+                                     spacingUnit_m);
   }
-  const std::string dataFile = keys.count("data file") ? keys["data file"] : need("datafile");
+  const std::string dataFile =
+      keys.has("data file") ? keys.get("data file") : keys.need("datafile");
   l.raw = (fs::path(header).parent_path() / dataFile).string();
   return l;
 }
