@@ -13,6 +13,7 @@ namespace hfdib::coupling {
 
 CoupledSystem::CoupledSystem(FluidSolver& fluid, dem::DemSystem& dem, double fluidDensity)
     : fluid_(fluid), dem_(dem), density_(fluidDensity), ib_(fluid.mac(), fluidDensity) {
+  fluid_.setSource([this](FaceField& rhs, double dt) { ib_.addSource(rhs, dt); });
   fluid_.setForcing([this](FaceField& u, double dt) { ib_.applyForcing(u, dt, bodies_); });
 }
 

@@ -94,12 +94,16 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
             const double kappa = field.curvatureSum(body.pose.toBody(x), delta);
             lambda = planeCutFraction(n, phi + kappa * h * h / 24, h);
           }
-          if (lambda <= 0) continue;
+          const double weight = mode_ == ForcingMode::Volume ? lambda
+                                : phi <= 0                    ? 1.0
+                                                              : 1 - phi / reach;
+          if (weight <= 0) continue;
           const Vec3 r = x - body.pose.position_m;
           CoveredFace f;
           f.face = c;
           f.lambda = static_cast<float>(lambda);
           f.phi = static_cast<float>(phi);
+          f.weight = static_cast<float>(weight);
           for (int k = 0; k < 3; ++k) {
             f.r[k] = static_cast<float>(r[k]);
             f.normal[k] = static_cast<float>(n[k]);
@@ -120,7 +124,10 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
 }
 
 void ImmersedBoundary::project(const std::vector<ImmersedBody>& bodies) {
-  if (bodies.size() != covers_.size()) havePrevious_ = false;
+  if (bodies.size() != covers_.size()) {
+    havePrevious_ = false;
+    sources_.clear();
+  }
   covers_.resize(bodies.size());
   for (size_t b = 0; b < bodies.size(); ++b) covers_[b] = coverBody(bodies[b]);
 }
@@ -149,7 +156,9 @@ double ImmersedBoundary::sample(const FaceField& u, int a, const Vec3& x) const 
 
 std::vector<double> ImmersedBoundary::targets(const FaceField& u, int a, const ImmersedBody& body,
                                               const std::vector<CoveredFace>& faces) const {
-  const double d = 2 * mac_.voxelSize();  // fluid probe: beyond every covered face's stencil
+  // Fluid probe distance from the surface. Measured (docs/VALIDATION.md): Stokes array K +1.5 /
+  // +0.5 / -0.9 % and ten Cate E4 at 6 cells/D -11.8 / -10.7 / -9.4 % at 2 / 1.5 / 1 h.
+  const double d = 1.5 * mac_.voxelSize();
   std::vector<double> t(faces.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, faces.size(), 1024),
                     [&](const tbb::blocked_range<size_t>& range) {
@@ -169,10 +178,33 @@ std::vector<double> ImmersedBoundary::targets(const FaceField& u, int a, const I
   return t;
 }
 
+void ImmersedBoundary::addSource(FaceField& rhs, double dt) {
+  const double h = mac_.voxelSize(), h3 = h * h * h;
+  sourceLoads_.assign(sources_.size(), {});
+  for (int a = 0; a < 3; ++a)
+    if (sourceField_[a].size() != rhs[a].size()) sourceField_[a].assign(rhs[a].size(), 0.0);
+  for (size_t b = 0; b < sources_.size(); ++b) {
+    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    for (int a = 0; a < 3; ++a) {
+      const Vec3 ea = Vec3::Unit(a);
+      for (const SourceFace& s : sources_[b][a]) {
+        rhs[a][s.face] += dt * s.value;
+        sourceField_[a][s.face] += s.value;
+        force += s.value * ea;
+        torque += s.value * Vec3(s.r[0], s.r[1], s.r[2]).cross(ea);
+      }
+    }
+    sourceLoads_[b].force = -density_ * h3 * force;
+    sourceLoads_[b].torque = -density_ * h3 * torque;
+  }
+}
+
 void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<ImmersedBody>& bodies) {
   const double h = mac_.voxelSize(), h3 = h * h * h;
+  const bool haveSource = sourceLoads_.size() == bodies.size() && sources_.size() == bodies.size();
   loads_.assign(bodies.size(), {});
   std::vector<std::array<double, 6>> inside(bodies.size());
+  std::vector<std::array<std::vector<SourceFace>, 3>> next(bodies.size());
   for (size_t b = 0; b < bodies.size(); ++b) {
     const ImmersedBody& body = bodies[b];
     ForcingSums total;
@@ -180,16 +212,22 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
       const std::vector<CoveredFace>& faces = covers_[b].faces[a];
       const std::vector<double> target = targets(u, a, body, faces);
       std::vector<double>& ua = u[a];
-      const bool weighted = mode_ == ForcingMode::Volume;
+      const std::vector<double>* carried = haveSource ? &sourceField_[a] : nullptr;
+      std::vector<SourceFace>& out = next[b][a];
+      out.resize(faces.size());
       total += tbb::parallel_deterministic_reduce(
           tbb::blocked_range<size_t>(0, faces.size(), 1024), ForcingSums{},
           [&](const tbb::blocked_range<size_t>& range, ForcingSums acc) {
             for (size_t f = range.begin(); f != range.end(); ++f) {
               const CoveredFace& cf = faces[f];
               const Vec3 r(cf.r[0], cf.r[1], cf.r[2]);
-              const double du = (weighted ? cf.lambda : 1.0) * (target[f] - ua[cf.face]);
+              const double du = cf.weight * (target[f] - ua[cf.face]);
               ua[cf.face] += du;
               const double m = cf.lambda * ua[cf.face];
+              // This face's total forcing density (carried-over source + correction), kept
+              // times its weight for the next step.
+              const double fTotal = (carried ? (*carried)[cf.face] : 0.0) + du / dt;
+              out[f] = SourceFace{cf.face, cf.weight * fTotal, {cf.r[0], cf.r[1], cf.r[2]}};
               // e_a components and the arms r x e_a.
               const Vec3 ea = Vec3::Unit(a), arm = r.cross(ea);
               for (int k = 0; k < 3; ++k) {
@@ -210,12 +248,23 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
       inside[b][k] = density_ * h3 * total.v[6 + k];
       inside[b][3 + k] = density_ * h3 * total.v[9 + k];
     }
+    if (haveSource) {
+      load.force += sourceLoads_[b].force;
+      load.torque += sourceLoads_[b].torque;
+    }
     if (havePrevious_)
       for (int k = 0; k < 3; ++k) {
         load.force[k] += (inside[b][k] - insideMomentum_[b][k]) / dt;
         load.torque[k] += (inside[b][3 + k] - insideMomentum_[b][3 + k]) / dt;
       }
   }
+  // Clear this step's carried-over field (only the faces it touched) and keep the new sources.
+  for (const auto& body : sources_)
+    for (int a = 0; a < 3; ++a)
+      if (!sourceField_[a].empty())
+        for (const SourceFace& s : body[a]) sourceField_[a][s.face] = 0;
+  sources_ = std::move(next);
+  sourceLoads_.clear();
   insideMomentum_ = std::move(inside);
   havePrevious_ = true;
 }

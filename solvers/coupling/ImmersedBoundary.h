@@ -59,20 +59,25 @@ struct CoveredFace {
   int64_t face = 0;
   float lambda = 0;
   float phi = 0;               ///< signed distance of the face centre, m
+  float weight = 0;            ///< forcing weight w in [0, 1] (ForcingMode)
   float r[3] = {0, 0, 0};      ///< face centre - body centre, world, m
   float normal[3] = {0, 0, 0}; ///< outward unit normal, world
 };
 
-/// How the target velocity of a covered face is set.
+/// How the target velocity t and the weight w of a covered face are set; the face is moved
+/// part-way, u <- u + w (t - u).
 enum class ForcingMode {
-  /// u <- u + lambda (U(x) - u): the volume-weighted (fictitious-domain) forcing. Its slip at the
-  /// interface grows with dt (a face with lambda < 1 relaxes only part-way each step).
+  /// t = U(x), w = lambda: the volume-weighted (fictitious-domain) forcing.
   Volume,
-  /// Faces with phi <= 0 get U(x); faces outside the surface (0 < phi, lambda > 0) get the linear
-  /// interpolation along the normal between U at the surface point x_s = x - phi n and the fluid
-  /// velocity at x_s + 2 h n (trilinear, outside every covered face), i.e. the no-slip condition
-  /// imposed at the surface itself, second order (Fadlun et al. 2000; the interface treatment of
-  /// Municchi & Radl 2017). Default.
+  /// Faces with phi <= 0: t = U(x), w = 1. Faces outside the surface (0 < phi < sqrt(3)/2 h):
+  /// t = the linear interpolation along the normal between U at the surface point
+  /// x_s = x - phi n and the fluid velocity at x_s + 2 h n (trilinear, outside every covered
+  /// face), i.e. the no-slip condition imposed at the surface itself (Fadlun et al. 2000; the
+  /// interface treatment of Municchi & Radl 2017), with w = 1 - phi / (sqrt(3)/2 h), falling to 0
+  /// at the edge of the band. The ramp makes the forcing a continuous function of the body's
+  /// position: forcing every face with lambda > 0 fully made a face that enters or leaves the band
+  /// jump by t - u, which gave force spikes of +-100 % on a sphere moving through the grid and an
+  /// instability at small steps (docs/VALIDATION.md). Default.
   Interpolated,
 };
 
@@ -92,7 +97,14 @@ class ImmersedBoundary {
   /// Rebuilds the indicator of every body (once per fluid step). Throws InputError if a body's
   /// narrow band is narrower than the fluid cell diagonal.
   void project(const std::vector<ImmersedBody>& bodies);
-  /// Direct forcing of u towards the bodies' velocities; computes each body's hydrodynamic load.
+  /// Adds dt times the previous step's forcing (each face's total forcing density, times its
+  /// weight) to the viscous right-hand side (FluidSolver::setSource). Carried over like this, the
+  /// forcing converges over steps to the one for which the implicit viscous solve itself meets the
+  /// targets, so the slip of partial weights and of the viscous predictor (which otherwise grows
+  /// with nu dt / h^2) vanishes at steady state.
+  void addSource(FaceField& rhs, double dt);
+  /// Direct forcing of u towards the bodies' velocities; computes each body's hydrodynamic load
+  /// (this step's correction plus the carried-over source).
   void applyForcing(FaceField& u, double dt, const std::vector<ImmersedBody>& bodies);
 
   const std::vector<BodyCover>& covers() const { return covers_; }
@@ -114,6 +126,15 @@ class ImmersedBoundary {
   std::vector<BodyCover> covers_;
   std::vector<HydroLoad> loads_;
   std::vector<std::array<double, 6>> insideMomentum_;  // previous step: linear, angular
+  /// Carried-over forcing of each body: face, density w f (m/s^2), arm r; per component.
+  struct SourceFace {
+    int64_t face = 0;
+    double value = 0;
+    float r[3] = {0, 0, 0};
+  };
+  std::vector<std::array<std::vector<SourceFace>, 3>> sources_;
+  FaceField sourceField_;           ///< the carried-over source by face during a step (else 0)
+  std::vector<HydroLoad> sourceLoads_;  ///< load of the carried-over source this step
   bool havePrevious_ = false;
 };
 

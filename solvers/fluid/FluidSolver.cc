@@ -202,6 +202,7 @@ const StepStats& FluidSolver::step(double dt) {
       rhs_[a][c] = dt * explicitTerms + nu * dt * lap[a][c] / (h * h);
     });
   }
+  if (source_) source_(rhs_, dt);
   // 2. Crank-Nicolson viscous predictor for the increment: (I - nu dt/2 L) du = rhs.
   // Initial guess: the previous increment scaled to this step (increments vary slowly in time).
   const double incrementScale = steps_ > 0 ? dt / dtPrev_ : 0.0;

@@ -37,6 +37,11 @@ class FluidSolver {
   /// projection (the immersed-boundary direct forcing, solvers/coupling/); none by default.
   using Forcing = std::function<void(FaceField& u, double dt)>;
   void setForcing(Forcing forcing) { forcing_ = std::move(forcing); }
+  /// A source added to the right-hand side of the viscous predictor, rhs += dt s (the
+  /// immersed-boundary forcing of the previous step, so that the implicit viscous solve already
+  /// sees the no-slip surface); none by default.
+  using Source = std::function<void(FaceField& rhs, double dt)>;
+  void setSource(Source source) { source_ = std::move(source); }
 
   /// Largest |u_a| over active faces and boundary speeds, per component (m/s).
   Vec3d maxVelocity() const { return mac_.maxVelocity(u_); }
@@ -81,6 +86,7 @@ class FluidSolver {
 
   FluidCase case_;
   Forcing forcing_;
+  Source source_;
   std::shared_ptr<BlockTopology> topo_;
   MacGrid mac_;
   std::unique_ptr<PoissonMultigrid> poisson_;

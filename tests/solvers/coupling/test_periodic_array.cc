@@ -62,6 +62,7 @@ ArrayResult runArray(double cellsPerDiameter, double boxInDiameters) {
   const double cRef = 4.0 / 3.0 * std::numbers::pi * R * R * R / (L * L * L);
   const double u0 = g * L * L * L / (6 * std::numbers::pi * nu * R * hasimotoK(cRef));
   solver.setVelocity([&](int a, double, double, double) { return a == 0 ? u0 : 0.0; });
+  solver.setSource([&](FaceField& rhs, double dt) { ib.addSource(rhs, dt); });
   solver.setForcing([&](FaceField& u, double dt) { ib.applyForcing(u, dt, bodies); });
   // Time step: nu dt / h^2 <= 0.25. The no-slip error of the forcing grows with dt (the projection
   // after the forcing moves the interface velocity by dt grad phi): at 8 cells per diameter,
@@ -102,6 +103,131 @@ void checkArray(double cpd, double boxInDiameters) {
   // Drag within 3 %, the drag tolerance (measured +1.0 % at 8 cells per diameter, L = 4 D).
   test::recordValidation(name, "drag_K_rel_error", err, 0, 0.03, "-", std::abs(err) <= 0.03);
   EXPECT_LE(std::abs(err), 0.03);
+}
+
+// Galilean invariance of the moving-body forcing: the array at Re ~ 1.4 is first brought to a
+// steady state with the sphere fixed; then the whole flow is shifted by V = -U (the fluid far from
+// the sphere comes nearly to rest, as around a settling sphere) and the sphere translates at V
+// through the grid for 0.7 D, ~0.05 cells per step like the settling cases. In the sphere's frame
+// nothing changed, so the force must stay rho g L^3, step by step: a forcing that is not a
+// continuous function of the body position shows here as force spikes (+-100 % before the
+// weight ramp of ForcingMode::Interpolated).
+struct GalileanResult {
+  double forceFixed = 0, forceMoving = 0, maxDeviation = 0, uFixed = 0, uRelMoving = 0;
+  double maxFreeDrift = 0;  ///< max |V / V0 - 1| of the free sphere
+  long movingSteps = 0;
+};
+
+GalileanResult runGalilean(double cellsPerDiameter, double boxInDiameters, double g) {
+  const double D = 1, R = 0.5, nu = 1;
+  const int n = static_cast<int>(std::lround(boxInDiameters * cellsPerDiameter));
+  const double h = D / cellsPerDiameter, L = n * h;
+  ParameterSet p = makeParameterSet();
+  for (const std::string& o :
+       {fmt::format("domain.cells=[{},{},{}]", n, n, n),
+        fmt::format("domain.size=[{:.17g},{:.17g},{:.17g}]", L, L, L),
+        fmt::format("fluid.viscosity={}", nu), fmt::format("fluid.body_force=[{},0,0]", g),
+        std::string("pressure.tolerance=1e-9"), std::string("momentum.tolerance=1e-9")})
+    p.applyOverride(o);
+  for (const char* f : {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"})
+    p.applyOverride(fmt::format("boundary.{}.type=periodic", f));
+  FluidSolver solver(fluidCaseFromParameters(p));
+  ImmersedBoundary ib(solver.mac(), 1.0);
+  std::vector<ImmersedBody> bodies(1);
+  bodies[0].levelSet = buildLevelSet(SphereShape{R}, couplingResolution(cellsPerDiameter));
+  // Off-centre start, so that the 0.7 D of travel stays clear of the periodic seam (the cover
+  // does not wrap).
+  Vec3 x0(0.5 * L + 0.35 * D, 0.5 * L, 0.5 * L);
+  bodies[0].pose.position_m = x0;
+  ib.project(bodies);
+  const double cRef = 4.0 / 3.0 * std::numbers::pi * R * R * R / (L * L * L);
+  const double u0 = g * L * L * L / (6 * std::numbers::pi * nu * R * hasimotoK(cRef));
+  solver.setVelocity([&](int a, double, double, double) { return a == 0 ? u0 : 0.0; });
+  bool moving = false, shift = false;
+  double V = 0, tStart = 0;
+  solver.setSource([&](FaceField& rhs, double dt) { ib.addSource(rhs, dt); });
+  solver.setForcing([&](FaceField& u, double dt) {
+    if (moving) {
+      if (shift) {  // the Galilean shift of the whole field, once
+        for (double& v : u[0]) v += V;
+        shift = false;
+      }
+      bodies[0].velocity = Vec3(V, 0, 0);
+      bodies[0].pose.position_m = x0 + Vec3(V * (solver.time() - tStart), 0, 0);
+      ib.project(bodies);
+    }
+    ib.applyForcing(u, dt, bodies);
+  });
+  const auto& topo = solver.topology();
+  auto flux = [&] {
+    double sum = 0;
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) sum += solver.velocity()[0][topo.cellIndex(0, j, k)];
+    return sum / (n * n);
+  };
+  const double dm = 0.25, dt = dm * h * h / nu;
+  test::advance(solver, 1.5 * L * L / nu, 1.0, 0.5, dm, dt, 1e-8);
+  GalileanResult out;
+  out.uFixed = flux();
+  const double F = g * L * L * L;
+  out.forceFixed = ib.loads()[0].force.x() / F;
+  moving = shift = true;
+  V = -out.uFixed;
+  tStart = solver.time();
+  const long steps = static_cast<long>(0.7 * D / (std::abs(V) * dt)), skip = 10;
+  double fSum = 0, uSum = 0;
+  for (long s = 0; s < steps; ++s) {
+    solver.step(dt);
+    const double f = ib.loads()[0].force.x() / F;
+    // The first steps carry the shift's inconsistent advection history (AB2).
+    if (s >= skip) {
+      fSum += f;
+      uSum += flux() - V;
+      out.maxDeviation = std::max(out.maxDeviation, std::abs(f - out.forceFixed));
+    }
+    if (std::getenv("HFDIB_ARRAY_TRACE") && s % 10 == 0)
+      fmt::print("  moving step {} x {:.4f} F/(rho g L^3) {:.5f} U_rel {:.5f}\n", s,
+                 bodies[0].pose.position_m.x(), f, flux() - V);
+  }
+  // Then the sphere is set free, with the mass of ten Cate's nylon sphere in silicone oil E1
+  // (rho_p / rho_f = 1.155) and an external force -rho g L^3 that balances the steady drag, its
+  // velocity integrated explicitly from the momentum-exchange force as in CoupledSystem: it must
+  // keep its speed (tests the internal-fluid term and the explicit coupling).
+  const double volume = 4.0 / 3.0 * std::numbers::pi * R * R * R, mass = 1.155 * volume;
+  for (long s = 0; s < 200; ++s) {
+    solver.step(dt);
+    V += dt * (ib.loads()[0].force.x() - F) / mass;
+    x0 = bodies[0].pose.position_m;
+    tStart = solver.time();
+    out.maxFreeDrift = std::max(out.maxFreeDrift, std::abs(V / out.uFixed + 1));
+  }
+  out.movingSteps = steps - skip;
+  out.forceMoving = fSum / out.movingSteps;
+  out.uRelMoving = uSum / out.movingSteps;
+  return out;
+}
+
+// CI: 24^3 cells, 8 cells per diameter.
+TEST(PeriodicArray, GalileanInvariance) {
+  const GalileanResult r = runGalilean(8, 3, 0.9);
+  fmt::print("Galilean invariance, Re {:.3f}: F / (rho g L^3) fixed {:.5f}, moving {:.5f} (mean over {} "
+             "steps), largest step deviation {:.4f}; U_rel {:.5f}; free sphere speed drift {:.2e}\n",
+             r.uFixed, r.forceFixed, r.forceMoving, r.movingSteps, r.maxDeviation, r.uRelMoving,
+             r.maxFreeDrift);
+  std::fflush(stdout);
+  // Mean within 1 % (measured -0.4 %: the relative flow relaxes slightly as the sphere crosses
+  // cells); each step within 3 % (measured 0.7 %; the weight ramp's purpose).
+  const double meanErr = r.forceMoving - r.forceFixed;
+  test::recordValidation("ib_galilean_sphere_8cpd", "moving_force_rel_error", meanErr, 0, 0.01, "-",
+                         std::abs(meanErr) <= 0.01);
+  test::recordValidation("ib_galilean_sphere_8cpd", "max_step_force_deviation", r.maxDeviation, 0,
+                         0.03, "-", r.maxDeviation <= 0.03);
+  EXPECT_LE(std::abs(meanErr), 0.01);
+  EXPECT_LE(r.maxDeviation, 0.03);
+  // Free sphere: speed kept within 0.5 % over 200 steps (measured 1.6e-3).
+  test::recordValidation("ib_galilean_sphere_8cpd", "free_sphere_speed_drift", r.maxFreeDrift, 0,
+                         5e-3, "-", r.maxFreeDrift <= 5e-3);
+  EXPECT_LE(r.maxFreeDrift, 5e-3);
 }
 
 // CI: a 3 D cell (c = 0.019) at 8 cells per diameter, 24^3 cells.

@@ -40,6 +40,7 @@ SettlingResult settle(const TenCate& c, double cellsPerDiameter) {
   p.applyOverride(fmt::format("domain.size=[{:.17g},{:.17g},{:.17g}]", nx * h, nx * h, nz * h));
   p.applyOverride(fmt::format("fluid.viscosity={:.17g}", nu));
   p.applyOverride(fmt::format("fluid.density={:.17g}", c.rhoF));
+  if (const char* adv = std::getenv("HFDIB_SETTLE_ADVECTION")) p.applyOverride(fmt::format("fluid.advection={}", adv));
   for (const char* f : {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}) {
     p.applyOverride(fmt::format("boundary.{}.type=wall", f));
     p.applyOverride(fmt::format("boundary.{}.velocity=[0,0,0]", f));
@@ -62,7 +63,9 @@ SettlingResult settle(const TenCate& c, double cellsPerDiameter) {
   // Explicit coupling: dt below a quarter of the rotational relaxation time
   // (rho_p / rho_f) R^2 / (15 nu), and a CFL number of 0.4 at the expected settling speed.
   const double R = 0.5 * D;
-  const double dt = std::min(0.25 * rhoP / c.rhoF * R * R / (15 * nu), 0.4 * h / c.uInf);
+  const char* cflEnv = std::getenv("HFDIB_SETTLE_CFL");
+  const double cfl = cflEnv ? std::atof(cflEnv) : 0.4;
+  const double dt = std::min(0.25 * rhoP / c.rhoF * R * R / (15 * nu), cfl * h / c.uInf);
   SettlingResult r;
   while (dem.bodies()[0].state.position.z() > 1.5 * D && fluid.time() < 3.0) {
     r.subSteps += coupled.step(dt);
