@@ -156,9 +156,11 @@ double ImmersedBoundary::sample(const FaceField& u, int a, const Vec3& x) const 
 
 std::vector<double> ImmersedBoundary::targets(const FaceField& u, int a, const ImmersedBody& body,
                                               const std::vector<CoveredFace>& faces) const {
-  // Fluid probe distance from the surface. Measured (docs/VALIDATION.md): Stokes array K +1.5 /
-  // +0.5 / -0.9 % and ten Cate E4 at 6 cells/D -11.8 / -10.7 / -9.4 % at 2 / 1.5 / 1 h.
-  const double d = 1.5 * mac_.voxelSize();
+  // Fluid probes at s1 = 1.5 h and s2 = 2.5 h from the surface along the normal; the target is the
+  // quadratic through U (s = 0), u(s1) and u(s2). Measured (docs/VALIDATION.md), ten Cate E4 at
+  // 6 / 8 cells per diameter: -10.7 / -8.1 % linear (probe at 1.5 h), -8.3 / -6.5 % quadratic;
+  // fixed sphere at Re 20: C_D 2.7 points closer to the correlations; Stokes array K -1.5 %.
+  const double h = mac_.voxelSize(), s1 = 1.5 * h, s2 = 2.5 * h;
   std::vector<double> t(faces.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, faces.size(), 1024),
                     [&](const tbb::blocked_range<size_t>& range) {
@@ -172,7 +174,9 @@ std::vector<double> ImmersedBoundary::targets(const FaceField& u, int a, const I
       const Vec3 n(cf.normal[0], cf.normal[1], cf.normal[2]);
       const Vec3 xs = x - double(cf.phi) * n;
       const double us = body.at(xs)[a];
-      t[f] = us + (sample(u, a, xs + d * n) - us) * cf.phi / d;
+      const double p = cf.phi;
+      const double l1 = p * (p - s2) / (s1 * (s1 - s2)), l2 = p * (p - s1) / (s2 * (s2 - s1));
+      t[f] = us + (sample(u, a, xs + s1 * n) - us) * l1 + (sample(u, a, xs + s2 * n) - us) * l2;
     }
   });
   return t;

@@ -15,10 +15,11 @@
 // The body's level set must have a narrow band at least that wide (checked).
 //
 // Forcing (applyForcing, after the viscous predictor, before the projection): each covered face
-// is driven to a target velocity (ForcingMode below: the rigid velocity U = v + omega x (x - X)
-// weighted by lambda, or U inside and a normal interpolation outside the surface); the force
-// density is f = (u_new - u*) / dt. Bodies are forced one after another, so a face covered by
-// two touching bodies ends near the later body's target.
+// is moved part-way to a target velocity, u <- u + w (t - u) (ForcingMode below). The forcing
+// density of a face is f = carried + (u_new - u*) / dt, where `carried` is the previous step's
+// w f, added to the viscous right-hand side (addSource), so that at steady state every covered
+// face meets its target. Bodies are forced one after another, so a face covered by two touching
+// bodies ends near the later body's target.
 // Force on the body (Uhlmann 2005; Kempe & Froehlich 2012, internal-fluid term):
 //   F = -rho sum_faces f_a h^3 e_a + rho d/dt sum_faces lambda u_a h^3 e_a,
 //   T = -rho sum (x - X) x f_a h^3 e_a + rho d/dt sum lambda (x - X) x u_a h^3 e_a.
@@ -70,10 +71,11 @@ enum class ForcingMode {
   /// t = U(x), w = lambda: the volume-weighted (fictitious-domain) forcing.
   Volume,
   /// Faces with phi <= 0: t = U(x), w = 1. Faces outside the surface (0 < phi < sqrt(3)/2 h):
-  /// t = the linear interpolation along the normal between U at the surface point
-  /// x_s = x - phi n and the fluid velocity at x_s + 2 h n (trilinear, outside every covered
-  /// face), i.e. the no-slip condition imposed at the surface itself (Fadlun et al. 2000; the
-  /// interface treatment of Municchi & Radl 2017), with w = 1 - phi / (sqrt(3)/2 h), falling to 0
+  /// t = the quadratic interpolation along the normal through U at the surface point
+  /// x_s = x - phi n and the fluid velocity (trilinear) at x_s + 1.5 h n and x_s + 2.5 h n, i.e.
+  /// the no-slip condition imposed at the surface itself (linear: Fadlun et al. 2000; the
+  /// interface treatment of Municchi & Radl 2017; quadratic: Majumdar, Iaccarino & Durbin 2001),
+  /// with w = 1 - phi / (sqrt(3)/2 h), falling to 0
   /// at the edge of the band. The ramp makes the forcing a continuous function of the body's
   /// position: forcing every face with lambda > 0 fully made a face that enters or leaves the band
   /// jump by t - u, which gave force spikes of +-100 % on a sphere moving through the grid and an

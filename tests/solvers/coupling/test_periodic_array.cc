@@ -165,7 +165,8 @@ GalileanResult runGalilean(double cellsPerDiameter, double boxInDiameters, doubl
       for (int k = 0; k < n; ++k) sum += solver.velocity()[0][topo.cellIndex(0, j, k)];
     return sum / (n * n);
   };
-  const double dm = 0.25, dt = dm * h * h / nu;
+  const double dm = std::getenv("HFDIB_ARRAY_GDM") ? std::atof(std::getenv("HFDIB_ARRAY_GDM")) : 0.25;
+  const double dt = dm * h * h / nu;
   test::advance(solver, 1.5 * L * L / nu, 1.0, 0.5, dm, dt, 1e-8);
   GalileanResult out;
   out.uFixed = flux();
@@ -200,6 +201,9 @@ GalileanResult runGalilean(double cellsPerDiameter, double boxInDiameters, doubl
     x0 = bodies[0].pose.position_m;
     tStart = solver.time();
     out.maxFreeDrift = std::max(out.maxFreeDrift, std::abs(V / out.uFixed + 1));
+    if (std::getenv("HFDIB_ARRAY_TRACE") && s % 10 == 0)
+      fmt::print("  free step {} V/V0 {:.5f} F/(rho g L^3) {:.5f}\n", s, -V / out.uFixed,
+                 ib.loads()[0].force.x() / F);
   }
   out.movingSteps = steps - skip;
   out.forceMoving = fSum / out.movingSteps;
@@ -209,7 +213,8 @@ GalileanResult runGalilean(double cellsPerDiameter, double boxInDiameters, doubl
 
 // CI: 24^3 cells, 8 cells per diameter.
 TEST(PeriodicArray, GalileanInvariance) {
-  const GalileanResult r = runGalilean(8, 3, 0.9);
+  const GalileanResult r =
+      runGalilean(8, 3, std::getenv("HFDIB_ARRAY_G") ? std::atof(std::getenv("HFDIB_ARRAY_G")) : 0.9);
   fmt::print("Galilean invariance, Re {:.3f}: F / (rho g L^3) fixed {:.5f}, moving {:.5f} (mean over {} "
              "steps), largest step deviation {:.4f}; U_rel {:.5f}; free sphere speed drift {:.2e}\n",
              r.uFixed, r.forceFixed, r.forceMoving, r.movingSteps, r.maxDeviation, r.uRelMoving,

@@ -1,0 +1,132 @@
+// Validation: drag of a fixed sphere in a uniform stream, against the standard drag correlations
+// of ../shared/reference/drag_sphere.csv (Schiller & Naumann 1933; Clift, Grace & Weber 1978;
+// both fits to experiments with a few per cent scatter), copied below with its source line.
+// Velocity inlet at x = 0, pressure outlet at x = Lx, periodic sides of width W: the sphere sits
+// in a square array of period W across the stream, so W is the domain-size parameter (the drag
+// rises with D / W; two widths quantify it). Dimensionless: D = 1, U = 1, nu = 1 / Re. The drag
+// is the momentum-exchange force of the forcing (ImmersedBoundary), run to a steady value.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+
+#include "geometry/Shapes.h"
+#include "solvers/RunLoop.h"
+#include "solvers/coupling/ImmersedBoundary.h"
+#include "tests/support/ValidationSummary.h"
+#include "tests/validation/FluidHarness.h"
+
+namespace hfdib::coupling {
+namespace {
+
+// drag_sphere.csv: Re, C_D (Schiller-Naumann), C_D (Clift-Grace-Weber).
+struct DragRow { double re, cdSN, cdCGW; };
+constexpr DragRow kDrag[] = {{1, 27.60, 27.16}, {10, 4.151, 4.258}, {20, 2.610, 2.715},
+                             {50, 1.538, 1.574}, {100, 1.092, 1.087}, {200, 0.806, 0.776}};
+
+DragRow reference(double re) {
+  for (const DragRow& r : kDrag)
+    if (std::abs(r.re - re) < 1e-9) return r;
+  throw std::runtime_error(fmt::format("Re = {} is not a row of drag_sphere.csv", re));
+}
+
+struct DragResult {
+  double cd = 0, time = 0, seconds = 0, change = 0;
+  long steps = 0, cells = 0;
+};
+
+DragResult runSphere(double re, double cellsPerDiameter, double widthInD, double lengthInD) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double D = 1, U = 1, nu = U * D / re, h = D / cellsPerDiameter;
+  const int nx = static_cast<int>(std::lround(lengthInD * cellsPerDiameter));
+  const int ny = static_cast<int>(std::lround(widthInD * cellsPerDiameter));
+  ParameterSet p = makeParameterSet();
+  for (const std::string& o :
+       {fmt::format("domain.cells=[{},{},{}]", nx, ny, ny),
+        fmt::format("domain.size=[{:.17g},{:.17g},{:.17g}]", nx * h, ny * h, ny * h),
+        fmt::format("fluid.viscosity={:.17g}", nu), std::string("boundary.x_min.type=inlet"),
+        fmt::format("boundary.x_min.velocity=[{},0,0]", U), std::string("boundary.x_max.type=outlet"),
+        std::string("boundary.y_min.type=periodic"), std::string("boundary.y_max.type=periodic"),
+        std::string("boundary.z_min.type=periodic"), std::string("boundary.z_max.type=periodic")})
+    p.applyOverride(o);
+  FluidSolver solver(fluidCaseFromParameters(p));
+  ImmersedBoundary ib(solver.mac(), 1.0);
+  std::vector<ImmersedBody> bodies(1);
+  bodies[0].levelSet = buildLevelSet(SphereShape{0.5 * D}, couplingResolution(cellsPerDiameter));
+  // 4 D behind the inlet; the rest of the box is wake.
+  bodies[0].pose.position_m = Vec3(4 * D, 0.5 * ny * h, 0.5 * ny * h);
+  ib.project(bodies);
+  solver.setVelocity([&](int a, double, double, double) { return a == 0 ? U : 0.0; });
+  solver.setSource([&](FaceField& rhs, double dt) { ib.addSource(rhs, dt); });
+  solver.setForcing([&](FaceField& u, double dt) { ib.applyForcing(u, dt, bodies); });
+  const double area = std::numbers::pi * D * D / 4;
+  auto dragCoefficient = [&] { return ib.loads()[0].force.x() / (0.5 * U * U * area); };
+  // CFL 0.5 and nu dt / h^2 <= 0.5. Steady when C_D changed by less than 2e-4 of itself over the
+  // last convective time D / U (after 5 of them); at most 40 D / U, or 3 W^2 / nu at low Re (the
+  // viscous time across the cell of the array).
+  TimeControl tc;
+  tc.cfl = 0.5;
+  tc.diffusionMax = 0.5;
+  const double tMax = std::max(40 * D / U, std::min(3 * widthInD * widthInD * D * D / nu, 200.0));
+  DragResult r;
+  double last = 0, nextCheck = D / U;
+  while (solver.time() < tMax) {
+    tc.endTime = tMax;
+    solver.step(chooseTimeStep(solver, tc, solver.maxVelocity()));
+    ++r.steps;
+    if (solver.time() >= nextCheck) {
+      const double cd = dragCoefficient();
+      r.change = std::abs(cd - last) / std::abs(cd);
+      if (std::getenv("HFDIB_SPHERE_TRACE"))
+        fmt::print("  t {:.2f} C_D {:.5f} change {:.2e}\n", solver.time(), cd, r.change);
+      std::fflush(stdout);
+      if (solver.time() > 5 * D / U && r.change < 2e-4) break;
+      last = cd;
+      nextCheck += D / U;
+    }
+  }
+  r.cd = dragCoefficient();
+  r.time = solver.time();
+  r.cells = long(nx) * ny * ny;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+double envOr(const char* key, double fallback) {
+  const char* v = std::getenv(key);
+  return v ? std::atof(v) : fallback;
+}
+
+void checkDrag(double re, double cpd, double width, double length, double tolerance) {
+  const DragRow ref = reference(re);
+  const DragResult r = runSphere(re, cpd, width, length);
+  const double err = r.cd / ref.cdSN - 1;
+  fmt::print("fixed sphere Re {} at {} cells/D, box {} D x {} D^2: C_D {:.4f} (Schiller-Naumann "
+             "{:.4f}, {:+.2f} %; Clift-Grace-Weber {:.4f}, {:+.2f} %), t = {:.1f} D/U, last change "
+             "{:.1e}, {} steps, {} cells, {:.1f} s\n", re, cpd, length, width, r.cd, ref.cdSN,
+             100 * err, ref.cdCGW, 100 * (r.cd / ref.cdCGW - 1), r.time, r.change, r.steps, r.cells,
+             r.seconds);
+  std::fflush(stdout);
+  test::recordValidation(fmt::format("ib_fixed_sphere_Re{}_{}cpd_W{}D", re, cpd, width),
+                         "drag_rel_error_SN", err, 0, tolerance, "-", std::abs(err) <= tolerance);
+  EXPECT_LE(std::abs(err), tolerance);
+}
+
+// CI: Re 20 at 8 cells per diameter in a 10 D x 5 D x 5 D box. The limit is the 3 % plus
+// the measured blockage of the 5 D array (docs/VALIDATION.md: C_D falls by ~4 % from W = 5 D to
+// 10 D at Re 20), so 7 %.
+TEST(FixedSphere, Re20Coarse) { checkDrag(20, 8, 5, 10, 0.07); }
+
+// Long: Re and width from HFDIB_SPHERE_RE (1, 10, 20, 50, 100, 200) and HFDIB_SPHERE_W (in D),
+// resolution HFDIB_SPHERE_CPD, box length HFDIB_SPHERE_L; the 3 %.
+TEST(FixedSphere, Sweep) {
+  checkDrag(envOr("HFDIB_SPHERE_RE", 100), envOr("HFDIB_SPHERE_CPD", 8), envOr("HFDIB_SPHERE_W", 8),
+            envOr("HFDIB_SPHERE_L", 14), envOr("HFDIB_SPHERE_TOL", 0.03));
+}
+
+}  // namespace
+}  // namespace hfdib::coupling
