@@ -21,7 +21,8 @@ void declareRunParameters(ParameterSet& p) {
                 "off; U is the largest boundary or initial speed).");
   p.declareInt("output.progress_every", 50, 1, 1000000000, "-",
                "Steps between progress lines on the console and in run.log.");
-  p.declareInt("output.series_every", 1, 1, 1000000000, "-", "Steps between rows of series.csv.");
+  p.declareInt("output.series_every", 1, 1, 1000000000, "-",
+               "Steps between rows of series.csv (coupled runs: and of bodies.csv).");
   p.declareReal("output.fields_interval", 0.0, 0.0, 1e30, "s",
                 "Simulated time between field snapshots (0: only the final state).");
   p.declareBool("output.vdb", true, "Write OpenVDB snapshots (fields_NNNNN.vdb).");

@@ -7,6 +7,8 @@ add_library(hfdib_solvers
   coupling/ImmersedBoundary.cc
   coupling/CoupledSystem.cc
   RunLoop.cc
+  RunOutput.cc
+  CoupledRun.cc
   Simulation.cc
 )
 target_include_directories(hfdib_solvers PUBLIC ${PROJECT_SOURCE_DIR})

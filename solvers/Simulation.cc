@@ -13,68 +13,35 @@
 #include "engine/Output.h"
 #include "engine/RunControl.h"
 #include "engine/Version.h"
+#include "solvers/CoupledRun.h"
 #include "solvers/RunLoop.h"
+#include "solvers/RunOutput.h"
 #include "solvers/dem/DemCase.h"
 #include "solvers/fluid/FluidSolver.h"
 
 namespace hfdib {
 namespace fs = std::filesystem;
+using detail::prepareRunFolder;
+using detail::referenceSpeed;
+using detail::SeriesWriter;
+using detail::SnapshotWriter;
 
 ParameterSet makeParameterSet() {
   ParameterSet p;
-  p.declareChoice("case.solver", "fluid", {"fluid", "dem"},
-                  "What runs: 'fluid' (Navier-Stokes on the grid) or 'dem' (dry granular DEM: "
+  p.declareChoice("case.solver", "fluid", {"fluid", "dem", "coupled"},
+                  "What runs: 'fluid' (Navier-Stokes on the grid), 'dem' (dry granular DEM: "
                   "bodies, walls and gravity only; no fluid grid is built and the domain, fluid, "
-                  "boundary, pressure, momentum and initial keys are ignored).");
+                  "boundary, pressure, momentum and initial keys are ignored) or 'coupled' (the "
+                  "fluid and the DEM bodies through the HFDIB immersed boundary: both sets of "
+                  "keys; docs/METHOD.md, 'Immersed bodies').");
   declareFluidParameters(p);
   declareRunParameters(p);
   dem::declareDemParameters(p);
+  declareCoupledParameters(p);
   return p;
 }
 
 namespace {
-
-double referenceSpeed(const FluidCase& c, const Vec3d& m) {
-  double u = c.initial == "rest" ? 0.0 : c.initialVelocity;
-  for (const auto& f : c.faces)
-    for (double v : f.velocity) u = std::max(u, std::abs(v));
-  u = std::max({u, m[0], m[1], m[2]});
-  return u > 0 ? u : 1.0;
-}
-
-class SnapshotWriter {
- public:
-  SnapshotWriter(const std::string& dir, const OutputControl& oc) : dir_(dir), oc_(oc) {}
-  int& index() { return index_; }
-  std::string write(const FluidSolver& s) {
-    const std::string base = fmt::format("{}/fields_{:05d}", dir_, index_++);
-    const BlockTopology& t = s.topology();
-    std::vector<double> pressure(s.pressureKinematic());
-    for (auto& v : pressure) v *= s.fluidCase().density;
-    std::array<std::vector<double>, 3> cc;
-    for (int a = 0; a < 3; ++a) cc[a] = s.cellCentredVelocity(a);
-    std::vector<double> speed(t.cellCount()), fog(t.cellCount());
-    double vmax = 0;
-    for (size_t c = 0; c < speed.size(); ++c) {
-      speed[c] = std::sqrt(cc[0][c] * cc[0][c] + cc[1][c] * cc[1][c] + cc[2][c] * cc[2][c]);
-      vmax = std::max(vmax, speed[c]);
-    }
-    for (size_t c = 0; c < speed.size(); ++c) fog[c] = vmax > 0 ? speed[c] / vmax : 0;
-    const auto& u = s.velocity();
-    if (oc_.vdb)
-      writeVdb(base + ".vdb", t, {{"pressure", &pressure}, {"speed", &speed}},
-               {{"velocity", {&u[0], &u[1], &u[2]}}}, &fog);
-    if (oc_.xdmf)
-      writeXdmf(base, t, s.time(), {{"pressure", &pressure}, {"speed", &speed}},
-                {{"velocity", {&cc[0], &cc[1], &cc[2]}}});
-    return base;
-  }
-
- private:
-  std::string dir_;
-  OutputControl oc_;
-  int index_ = 0;
-};
 
 // Checkpoint = solver state + snapshot counter + next snapshot time, written atomically.
 void writeCheckpoint(const std::string& path, const FluidSolver& solver, int snapshotIndex,
@@ -100,55 +67,6 @@ void readCheckpoint(const std::string& path, FluidSolver& solver, int& snapshotI
   in.read(reinterpret_cast<char*>(&nextSnapshot), sizeof(nextSnapshot));
   if (!in) throw InputError(fmt::format("checkpoint '{}' is truncated", path));
 }
-
-void prepareRunFolder(const ParameterSet& params, const RunOptions& options) {
-  const std::string& dir = options.outputDir;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw IoError(fmt::format("cannot create output folder '{}': {}", dir, ec.message()));
-  writeFileAtomic(dir + "/case.resolved.toml",
-                  fmt::format("# resolved case of {} (HFDIB-VDB {})\n{}", options.caseSource,
-                              HFDIB_VERSION, params.toToml(false)));
-  writeFileAtomic(dir + "/version.txt", std::string(HFDIB_VERSION) + "\n");
-  attachLogFile(dir + "/run.log");
-  logger().info("output folder {}", dir);
-}
-
-/// series.csv: the step diagnostics plus the mean wall shear stress of every wall face.
-class SeriesWriter {
- public:
-  SeriesWriter(const std::string& path, const FluidCase& fc, bool append) {
-    std::vector<std::string> cols = {"step", "time", "dt", "cfl", "kinetic_energy",
-                                     "max_divergence", "divergence_h_over_U",
-                                     "pressure_iterations", "pressure_residual",
-                                     "viscous_iterations"};
-    for (int f = 0; f < 6; ++f) {
-      if (fc.faces[f].type != BoundaryType::Wall) continue;
-      wallFaces_.push_back(f);
-      for (int a = 0; a < 3; ++a)
-        if (a != f / 2) cols.push_back(fmt::format("tau_{}_{}", kFaceNames[f], "xyz"[a]));
-    }
-    csv_ = CsvSeries(path, cols, append);
-  }
-  void append(const FluidSolver& s, double dt, double cfl, double U) {
-    const StepStats& st = s.lastStep();
-    const double h = s.topology().voxelSize();
-    std::vector<double> row = {double(s.stepCount()), s.time(), dt, cfl, s.kineticEnergy(),
-                               st.maxDivergence, st.maxDivergence * h / U,
-                               double(st.pressureIterations), st.pressureResidual,
-                               double(st.momentumIterations)};
-    for (int f : wallFaces_) {
-      const Vec3d tau = s.wallShearStress(f);
-      for (int a = 0; a < 3; ++a)
-        if (a != f / 2) row.push_back(tau[a]);
-    }
-    csv_.append(row);
-  }
-
- private:
-  CsvSeries csv_;
-  std::vector<int> wallFaces_;
-};
 
 /// One step; a NaN/Inf or a failed solve stops the run naming the step, field and last output.
 void stepChecked(FluidSolver& s, double dt, const std::string& lastGood) {
@@ -204,6 +122,7 @@ RunSummary runDemCase(const ParameterSet& params, const RunOptions& options) {
 
 RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
   if (params.getString("case.solver") == "dem") return runDemCase(params, options);
+  if (params.getString("case.solver") == "coupled") return runCoupledCase(params, options);
   const FluidCase fc = fluidCaseFromParameters(params);
   const TimeControl tc = timeControlFromParameters(params);
   const OutputControl oc = outputControlFromParameters(params);

@@ -31,6 +31,23 @@ void CoupledSystem::syncBodies() {
   }
 }
 
+double CoupledSystem::relaxationTime(size_t i) const {
+  const double nu = fluid_.fluidCase().viscosity;
+  if (nu <= 0) return 1e300;
+  const dem::RigidBody& b = dem_.bodies()[i];
+  const double volume = dem_.shapes()[b.shape].volume;
+  const double ratio = b.mass / (density_ * volume);
+  const double r = std::cbrt(3 * volume / (4 * std::numbers::pi));
+  return ratio * r * r / (15 * nu);  // rotational relaxation time of a sphere
+}
+
+double CoupledSystem::minRelaxationTime() const {
+  double tau = 1e300;
+  for (size_t i = 0; i < dem_.bodies().size(); ++i)
+    if (dem_.bodies()[i].movesFreely()) tau = std::min(tau, relaxationTime(i));
+  return tau;
+}
+
 void CoupledSystem::checkStability(double dt) const {
   const double nu = fluid_.fluidCase().viscosity;
   for (size_t i = 0; i < dem_.bodies().size(); ++i) {
@@ -44,8 +61,7 @@ void CoupledSystem::checkStability(double dt) const {
           "is unstable there (measured: 0.5, 0.75 and 0.9 blow up at every step tried, 1.0 is "
           "stable; docs/VALIDATION.md)", i, ratio, kMinDensityRatio));
     if (nu <= 0) continue;
-    const double r = std::cbrt(3 * volume / (4 * std::numbers::pi));
-    const double tau = ratio * r * r / (15 * nu);  // rotational relaxation time of a sphere
+    const double tau = relaxationTime(i);
     if (dt > kMaxStepOverRelaxation * tau)
       throw SimulationError(fmt::format(
           "fluid step dt = {:.4g} s exceeds {} x the rotational relaxation time (rho_p/rho_f) r^2 / "

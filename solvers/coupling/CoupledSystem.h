@@ -44,10 +44,18 @@ class CoupledSystem {
   /// at most a fraction of a cell per fluid step).
   double bodyCourant(double dt) const;
   const CoupledTimings& timings() const { return timings_; }
+  /// The checks step(dt) makes before advancing (see step); callable up front, e.g. to reject a
+  /// case before anything is written.
+  void checkStability(double dt) const;
+  /// Shortest rotational relaxation time (rho_p / rho_f) r^2 / (15 nu) over the free bodies, s
+  /// (r: the volume-equivalent radius); 1e300 without free bodies or viscosity. step(dt) refuses
+  /// dt > kMaxStepOverRelaxation times this.
+  double minRelaxationTime() const;
 
  private:
   void syncBodies();
-  void checkStability(double dt) const;
+  /// The relaxation time of body i (1e300 where nu = 0).
+  double relaxationTime(size_t i) const;
 
   FluidSolver& fluid_;
   dem::DemSystem& dem_;

@@ -100,7 +100,8 @@ void declareShape(ParameterSet& p) {
                   "of the diagonal).");
   s.declareString("grid", "", "vdb: name of the level-set grid in the file.");
   s.declareReal("voxels_across", 16, 4, 512, "-",
-                "Level-set voxels across the smallest dimension (not vdb: its voxels are kept).");
+                "Level-set voxels across the smallest dimension (not vdb: its voxels are kept; "
+                "not coupled runs: their level sets have voxel h/2 of the fluid cell h).");
   s.declareReal("contact_spacing", 0.0625, 0.01, 1.0, "-",
                 "Spacing of the surface contact points, as a fraction of the smallest "
                 "dimension (1/16: R/8 for a sphere, the validated default of docs/DEM.md).");
@@ -183,8 +184,8 @@ void declareDemParameters(ParameterSet& p) {
   p.declareVec3("dem.box_lo", {0, 0, 0}, -1e9, 1e9, "m", "Low corner of the periodic box.");
   p.declareVec3("dem.box_hi", {0, 0, 0}, -1e9, 1e9, "m", "High corner of the periodic box.");
   p.declareBool("output.scene_vdb", false,
-                "DEM: also write scene_NNNNN.vdb (bodies as one level set, for rendering) at "
-                "each output time.");
+                "Dry DEM runs: also write scene_NNNNN.vdb (bodies as one level set, for "
+                "rendering) at each output time.");
   declareMaterial(p);
   declareColloids(p);
   declareShape(p);

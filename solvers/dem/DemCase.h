@@ -3,12 +3,14 @@
 // [shape.NAME], [wall.NAME], [body.NAME] and [pour.NAME] tables of a case file, a DemSystem built
 // from them (every reference, size, mass and initial overlap checked before anything is written),
 // and the run loop with its outputs. Keys by example: docs/DEM_CASES.md.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/Parameters.h"
 #include "engine/RunControl.h"
+#include "geometry/Shapes.h"
 #include "solvers/dem/DemSystem.h"
 
 namespace hfdib::dem {
@@ -29,13 +31,20 @@ struct DemBodyInfo {
   std::string where;  ///< "case.toml:31" where its table or position was given
 };
 
+/// The level-set resolution of a shape, given its smallest dimension (m). Coupled runs set it
+/// (coupling::couplingResolution at the fluid cell size); a dry DEM leaves it empty, and the
+/// shape's voxels_across key with the DEM's band is used. vdb shapes keep their voxels.
+using ShapeResolution = std::function<LevelSetResolution(double smallestDimension)>;
+
 class DemCase {
  public:
   /// Builds and checks the system. caseDir: folder that relative file paths start from. Throws
   /// InputError (naming the table, key, value and what is allowed) for missing shapes or
   /// materials, bad sizes, non-positive masses, pours that do not fit, initial overlaps above
   /// dem.overlap_tolerance and an explicit dem.time_step above the stable step.
-  DemCase(const ParameterSet& params, const std::string& caseDir);
+  /// shapeResolution: set for a coupled run (the shapes' voxels_across is then not used).
+  DemCase(const ParameterSet& params, const std::string& caseDir,
+          ShapeResolution shapeResolution = {});
   ~DemCase();
 
   DemSystem& system() { return *system_; }
@@ -47,6 +56,8 @@ class DemCase {
   bool automaticStep() const { return automatic_; }
   /// Logs bodies, shapes, walls and the step.
   void logSetup() const;
+  /// body_names.csv in outputDir: id, table name, shape, material, kind (free/fixed/prescribed).
+  void writeBodyNames(const std::string& outputDir) const;
 
   /// Runs to time.end (or time.max_steps) and writes into outputDir: series.csv, body_names.csv,
   /// bodies_NNNNN.csv and snapshots.csv per output time, scene_NNNNN.vdb if output.scene_vdb.
@@ -64,7 +75,7 @@ class DemCase {
   std::vector<std::string> shapeNames_, wallNames_;
   LevelSet sceneWall_;  // a level-set wall for the scene files (first one at the origin)
   double dt_ = 0, stable_ = 0, referenceSpeed_ = 1;
-  bool automatic_ = true, writeScene_ = false;
+  bool automatic_ = true, writeScene_ = false, coupled_ = false;
   std::string law_;
 };
 

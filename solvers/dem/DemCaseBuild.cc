@@ -137,11 +137,25 @@ struct DemCase::Builder {
                : repair == "orient" ? MeshRepair::OrientAndFill
                                     : MeshRepair::AlphaWrap;
     MeshReport report;
-    const MeshBody body = importMeshBody(resolveFile(k + "file"), o, {across, 3}, &report);
+    const TriangleMesh mesh = readMeshFile(resolveFile(k + "file"), o, &report);
     for (const auto& note : report.notes) logger().info("shape.{}: {}", name, note);
+    // Coupled: a coarse first build gives the body-frame extent, then the coupling resolution.
+    MeshBody body = buildMeshBody(mesh, {resolution ? 4.0 : across, 3});
     Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
     for (const Vec3& v : body.bodyMesh.vertices_m) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-    return {body.levelSet, (hi - lo).minCoeff()};
+    const double smallest = (hi - lo).minCoeff();
+    if (resolution) body = buildMeshBody(mesh, resolution(smallest));
+    return {body.levelSet, smallest};
+  }
+
+  /// The analytic shape's resolution: voxels_across (dry DEM) or the coupling's, with a band
+  /// wide enough for the colloidal cut-off either way.
+  LevelSetResolution analyticResolution(const ShapeSpec& spec, double across) const {
+    const double smallest = smallestDimension(spec);
+    LevelSetResolution r = resolution ? resolution(smallest) : LevelSetResolution{across, 3};
+    r.halfWidthVoxels =
+        std::max(r.halfWidthVoxels, colloidBandVoxels(colloids, smallest / r.voxelsAcross));
+    return r;
   }
 
   ShapeLevelSet shapeLevelSet(const std::string& name) const {
@@ -161,8 +175,7 @@ struct DemCase::Builder {
       }
       const ShapeSpec spec = analyticSpec(kind, k);
       validateShape(spec);
-      const double band = colloidBandVoxels(colloids, smallestDimension(spec) / across);
-      return {buildLevelSet(spec, {across, band}), smallestDimension(spec)};
+      return {buildLevelSet(spec, analyticResolution(spec, across)), smallestDimension(spec)};
     } catch (const InputError& e) {
       const std::string msg = e.what();
       if (msg.find("[shape.") != std::string::npos || msg.find("key '") != std::string::npos)
@@ -295,6 +308,7 @@ struct DemCase::Builder {
   void chooseTimeStep();
 
   std::vector<Wall> walls_;
+  ShapeResolution resolution;  ///< set in coupled runs
 };
 
 void DemCase::Builder::checkInitialOverlaps() {
@@ -386,7 +400,9 @@ void DemCase::Builder::chooseTimeStep() {
   c.dt_ = std::min(dt, p.getReal("time.dt_max"));
 }
 
-DemCase::DemCase(const ParameterSet& params, const std::string& caseDir) {
+DemCase::DemCase(const ParameterSet& params, const std::string& caseDir,
+                 ShapeResolution shapeResolution)
+    : coupled_(static_cast<bool>(shapeResolution)) {
   DemOptions o;
   o.law = params.getString("dem.law") == "linear" ? NormalLaw::LinearSpringDashpot
                                                    : NormalLaw::HertzMindlin;
@@ -396,7 +412,7 @@ DemCase::DemCase(const ParameterSet& params, const std::string& caseDir) {
   law_ = params.getString("dem.law");
   referenceSpeed_ = o.referenceSpeed;
   writeScene_ = params.getBool("output.scene_vdb");
-  Builder b{params, caseDir, *this, {}, {}, {}, {}};
+  Builder b{params, caseDir, *this, {}, {}, {}, {}, std::move(shapeResolution)};
   o.box = b.periodicBox();
   for (int a = 0; a < 3; ++a)
     if (o.box.periodic[a] && !(o.box.hi[a] > o.box.lo[a]))

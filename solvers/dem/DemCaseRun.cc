@@ -27,8 +27,9 @@ void DemCase::logSetup() const {
   const DemSystem& dem = *system_;
   std::size_t free = 0;
   for (const RigidBody& b : dem.bodies()) free += b.movesFreely();
-  logger().info("DEM (no fluid): {} bodies ({} free), {} shapes, {} walls, {} law", dem.bodies().size(),
-                free, dem.shapes().size(), wallNames_.size(), law_);
+  logger().info("DEM ({}): {} bodies ({} free), {} shapes, {} walls, {} law",
+                coupled_ ? "coupled to the fluid" : "no fluid", dem.bodies().size(), free,
+                dem.shapes().size(), wallNames_.size(), law_);
   for (const ContactShape& s : dem.shapes())
     logger().info("  shape {}: {} surface points at {:.3g} m, bounding radius {:.4g} m, volume "
                   "{:.4g} m^3, level-set voxel {:.3g} m",
@@ -42,12 +43,26 @@ void DemCase::logSetup() const {
                   o.electrolyte.temperature_K, o.electrolyte.relativePermittivity, cm->cutoff(),
                   o.minimumGap_m, toString(o.vanDerWaals), toString(o.doubleLayer));
   }
-  if (stable_ > 1e100)
+  if (coupled_ && stable_ > 1e100)
+    logger().info("DEM: one step per fluid step (no contact partners for any free body)");
+  else if (coupled_)
+    logger().info("DEM sub-steps of at most {:.4g} s per fluid step (stable step: shortest contact "
+                  "duration / dem.steps_per_contact at dem.reference_speed = {} m/s)",
+                  stable_, referenceSpeed_);
+  else if (stable_ > 1e100)
     logger().info("DEM step {:.4g} s (no contact partners for any free body)", dt_);
   else
     logger().info("DEM step {:.4g} s ({}; stable step {:.4g} s = shortest contact duration / "
                   "dem.steps_per_contact at dem.reference_speed = {} m/s)",
                   dt_, automatic_ ? "automatic" : "dem.time_step", stable_, referenceSpeed_);
+}
+
+void DemCase::writeBodyNames(const std::string& dir) const {
+  std::string names = "id,name,shape,material,kind\n";
+  for (std::size_t i = 0; i < info_.size(); ++i)
+    names += fmt::format("{},{},{},{},{}\n", i, info_[i].name, info_[i].shape, info_[i].material,
+                         kindName(system_->bodies()[i].kind));
+  writeFileAtomic(dir + "/body_names.csv", names);
 }
 
 void DemCase::writeSnapshot(const std::string& dir, int index, long step) const {
@@ -79,13 +94,7 @@ void DemCase::writeSnapshot(const std::string& dir, int index, long step) const 
 DemRunResult DemCase::run(const std::string& dir, const TimeControl& tc, const OutputControl& oc) {
   DemSystem& dem = *system_;
   const auto start = std::chrono::steady_clock::now();
-  {
-    std::string names = "id,name,shape,material,kind\n";
-    for (std::size_t i = 0; i < info_.size(); ++i)
-      names += fmt::format("{},{},{},{},{}\n", i, info_[i].name, info_[i].shape,
-                           info_[i].material, kindName(dem.bodies()[i].kind));
-    writeFileAtomic(dir + "/body_names.csv", names);
-  }
+  writeBodyNames(dir);
   std::vector<std::string> columns{"step", "time", "dt", "kinetic_energy", "potential_energy",
                                    "elastic_energy", "contacts", "max_overlap_ratio", "bodies"};
   const bool colloids = dem.colloids() != nullptr;

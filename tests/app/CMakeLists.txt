@@ -53,6 +53,23 @@ set_tests_properties(app_ct2vdb PROPERTIES LABELS app TIMEOUT 120)
 hfdib_app_test(ct2vdb_missing 4 "cannot open|does not exist|not found" ct2vdb ${OUT}/nonexistent.mhd -o ${OUT}/x.vdb)
 hfdib_app_test(ct2vdb_no_output 2 "output" ct2vdb ${OUT}/nonexistent.mhd)
 
+# Coupled fluid + particle runs (case.solver = "coupled"; docs/METHOD.md "Immersed bodies"): a
+# sphere released at rest in a closed box of oil (16^3 cells, 5 steps) sinks, never faster than
+# the drag-free fall with buoyancy-reduced gravity; bodies.csv, series.csv and the solid fraction.
+add_test(NAME app_coupled_tiny COMMAND bash -c "set -e; rm -rf ${OUT}/coupled_tiny; \
+  ${HFDIB_BIN} run ${CASES}/coupled_tiny.toml -o ${OUT}/coupled_tiny --threads 1 2>&1 | tee ${OUT}/coupled_tiny.log; \
+  grep -q 'done: 5 steps' ${OUT}/coupled_tiny.log; \
+  python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_coupled.py ${OUT}/coupled_tiny 5 1120 960 9.81; \
+  grep -q '^0,body.ball,ball,nylon,free$' ${OUT}/coupled_tiny/body_names.csv")
+set_tests_properties(app_coupled_tiny PROPERTIES LABELS app TIMEOUT 60)
+hfdib_app_test(coupled_dry_run 0 "dry run: case is valid; 1 bodies, first time step 0.00804[0-9]* s" run ${CASES}/coupled_tiny.toml -o @OUT@ --dry-run)
+hfdib_app_test(coupled_light_body 2 "coupled_tiny.toml:[0-9]+: body.ball: density ratio rho_p / rho_f = 0.9375 is below 1" run ${CASES}/coupled_tiny.toml -o @OUT@ --set material.nylon.density=900)
+hfdib_app_test(coupled_missing_shape 2 "key 'body.ball.shape' = \"rod\": no table \\[shape.rod\\] in the case \\(its \\[shape.NAME\\] tables: ball\\)" run ${CASES}/coupled_tiny.toml -o @OUT@ --set body.ball.shape=rod)
+hfdib_app_test(coupled_step_too_long 2 "time.dt_fixed = 0.1 s: fluid step dt = 0.1 s exceeds 2 x the rotational relaxation time .* of body.ball" run ${CASES}/coupled_tiny.toml -o @OUT@ --set time.dt_fixed=0.1)
+hfdib_app_test(coupled_fluid_gravity 2 "fluid.body_force = \\[0, 0, -9.81\\] has a component .* along dem.gravity" run ${CASES}/coupled_tiny.toml -o @OUT@ --set fluid.body_force=[0,0,-9.81])
+hfdib_app_test(coupled_body_too_small 2 "\\[shape.ball\\] \\(kind = \"sphere\"\\): its smallest dimension 0.003 m is 1.5 fluid cells .* at least 2 cells across" run ${CASES}/coupled_tiny.toml -o @OUT@ --set shape.ball.radius=0.0015)
+hfdib_app_test(coupled_no_restart 2 "coupled cases .* have no checkpoints" run ${CASES}/coupled_tiny.toml -o @OUT@ --restart ${OUT}/none.bin)
+
 # Every example case must stay valid (checked with --dry-run: nothing is written).
 file(GLOB EXAMPLE_CASES ${PROJECT_SOURCE_DIR}/assets/cases/*/*.toml)
 foreach(c ${EXAMPLE_CASES})

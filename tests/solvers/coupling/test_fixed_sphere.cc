@@ -101,25 +101,29 @@ double envOr(const char* key, double fallback) {
   return v ? std::atof(v) : fallback;
 }
 
+// The assertion is against Clift, Grace & Weber, the standard drag curve; Schiller-Naumann is a
+// simpler fit that lies 2-4 % below it at Re = 10-20 (both are printed and recorded).
 void checkDrag(double re, double cpd, double width, double length, double tolerance) {
   const DragRow ref = reference(re);
   const DragResult r = runSphere(re, cpd, width, length);
-  const double err = r.cd / ref.cdSN - 1;
-  fmt::print("fixed sphere Re {} at {} cells/D, box {} D x {} D^2: C_D {:.4f} (Schiller-Naumann "
-             "{:.4f}, {:+.2f} %; Clift-Grace-Weber {:.4f}, {:+.2f} %), t = {:.1f} D/U, last change "
-             "{:.1e}, {} steps, {} cells, {:.1f} s\n", re, cpd, length, width, r.cd, ref.cdSN,
-             100 * err, ref.cdCGW, 100 * (r.cd / ref.cdCGW - 1), r.time, r.change, r.steps, r.cells,
-             r.seconds);
+  const double err = r.cd / ref.cdCGW - 1, errSN = r.cd / ref.cdSN - 1;
+  fmt::print("fixed sphere Re {} at {} cells/D, box {} D x {} D^2: C_D {:.4f} (Clift-Grace-Weber "
+             "{:.4f}, {:+.2f} %; Schiller-Naumann {:.4f}, {:+.2f} %), t = {:.1f} D/U, last change "
+             "{:.1e}, {} steps, {} cells, {:.1f} s\n", re, cpd, length, width, r.cd, ref.cdCGW,
+             100 * err, ref.cdSN, 100 * errSN, r.time, r.change, r.steps, r.cells, r.seconds);
   std::fflush(stdout);
-  test::recordValidation(fmt::format("ib_fixed_sphere_Re{}_{}cpd_W{}D", re, cpd, width),
-                         "drag_rel_error_SN", err, 0, tolerance, "-", std::abs(err) <= tolerance);
+  const std::string name = fmt::format("ib_fixed_sphere_Re{}_{}cpd_W{}D", re, cpd, width);
+  test::recordValidation(name, "drag_rel_error_CGW", err, 0, tolerance, "-",
+                         std::abs(err) <= tolerance);
+  test::recordValidation(name, "drag_rel_error_SN", errSN, 0, tolerance + 0.04, "-",
+                         std::abs(errSN) <= tolerance + 0.04);
   EXPECT_LE(std::abs(err), tolerance);
 }
 
-// CI: Re 20 at 8 cells per diameter in a 10 D x 5 D x 5 D box. The limit is the 3 % plus
-// the measured blockage of the 5 D array (docs/VALIDATION.md: C_D falls by ~4 % from W = 5 D to
-// 10 D at Re 20), so 7 %.
-TEST(FixedSphere, Re20Coarse) { checkDrag(20, 8, 5, 10, 0.07); }
+// CI: Re 20 at 8 cells per diameter in a 10 D x 10 D x 10 D box (512 000 cells). The limit is the
+// issue's 3 % plus the blockage left at W = 10 D: C_D falls by 4.0 % from W = 5 D to 10 D
+// (docs/VALIDATION.md); scaling as (D/W)^2, 1.3 % of it remains at 10 D; so 5 %.
+TEST(FixedSphere, Re20) { checkDrag(20, 8, 10, 10, 0.05); }
 
 // Long: Re and width from HFDIB_SPHERE_RE (1, 10, 20, 50, 100, 200) and HFDIB_SPHERE_W (in D),
 // resolution HFDIB_SPHERE_CPD, box length HFDIB_SPHERE_L; the 3 %.

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <ctime>
+#include <fstream>
 
 #include "geometry/Shapes.h"
 #include "solvers/coupling/CoupledSystem.h"
@@ -27,12 +29,13 @@ constexpr TenCate kCases[] = {{"E1", 970, 0.373, 0.038}, {"E2", 965, 0.212, 0.06
                               {"E3", 962, 0.113, 0.091}, {"E4", 960, 0.058, 0.128}};
 
 struct SettlingResult {
-  double uMax = 0, seconds = 0, time = 0;
+  double uMax = 0, seconds = 0, cpuSeconds = 0, time = 0;
   long steps = 0, subSteps = 0;
 };
 
 SettlingResult settle(const TenCate& c, double cellsPerDiameter) {
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   const double D = 0.015, rhoP = 1120, nu = c.mu / c.rhoF, h = D / cellsPerDiameter;
   const int nx = static_cast<int>(std::lround(0.100 / h)), nz = static_cast<int>(std::lround(0.160 / h));
   ParameterSet p = makeParameterSet();
@@ -67,16 +70,26 @@ SettlingResult settle(const TenCate& c, double cellsPerDiameter) {
   const double cfl = cflEnv ? std::atof(cflEnv) : 0.4;
   const double dt = std::min(0.25 * rhoP / c.rhoF * R * R / (15 * nu), cfl * h / c.uInf);
   SettlingResult r;
+  // Trajectory for the plot (scripts/plot_settling.py): build/validation/settling/<case>_<N>cpd.csv.
+  std::FILE* trajectory = std::fopen(
+      fmt::format("{}/{}_{}cpd.csv", test::validationDir("settling"), c.name,
+                  static_cast<int>(cellsPerDiameter)).c_str(), "w");
+  if (trajectory) std::fprintf(trajectory, "t_s,z_m,w_m_s\n");
   while (dem.bodies()[0].state.position.z() > 1.5 * D && fluid.time() < 3.0) {
     r.subSteps += coupled.step(dt);
     ++r.steps;
     r.uMax = std::max(r.uMax, -dem.bodies()[0].state.velocity.z());
+    if (trajectory)
+      std::fprintf(trajectory, "%.6g,%.8g,%.8g\n", fluid.time(), dem.bodies()[0].state.position.z(),
+                   -dem.bodies()[0].state.velocity.z());
     if (std::getenv("HFDIB_SETTLE_TRACE") && r.steps % 20 == 0)
       fmt::print("  t {:.3f} z {:.5f} w {:.5f}\n", fluid.time(), dem.bodies()[0].state.position.z(),
                  -dem.bodies()[0].state.velocity.z());
   }
+  if (trajectory) std::fclose(trajectory);
   r.time = fluid.time();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpuSeconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;  // all threads
   return r;
 }
 
@@ -85,9 +98,18 @@ void check(int index, double cellsPerDiameter, double tolerance) {
   const SettlingResult r = settle(c, cellsPerDiameter);
   const double err = r.uMax / c.uInf - 1;
   fmt::print("ten Cate {} at {} cells/D: u_inf {:.5f} m/s (measured {:.3f}, {:+.2f} %), t = {:.2f} s, "
-             "{} fluid steps, {} DEM sub-steps, {:.1f} s\n", c.name, cellsPerDiameter, r.uMax,
-             c.uInf, 100 * err, r.time, r.steps, r.subSteps, r.seconds);
+             "{} fluid steps, {} DEM sub-steps, {:.1f} s wall, {:.1f} s CPU\n", c.name, cellsPerDiameter, r.uMax,
+             c.uInf, 100 * err, r.time, r.steps, r.subSteps, r.seconds, r.cpuSeconds);
   std::fflush(stdout);
+  // One line per run for the error-vs-resolution/CPU chart (scripts/plot_settling.py).
+  const std::string runs = test::validationDir("settling") + "/runs.csv";
+  const bool fresh = !std::ifstream(runs).good();
+  if (std::FILE* f = std::fopen(runs.c_str(), "a")) {
+    if (fresh) std::fprintf(f, "case,cells_per_diameter,u_max_m_s,u_ref_m_s,rel_error,fluid_steps,wall_s,cpu_s\n");
+    std::fprintf(f, "%s,%g,%.6g,%.6g,%.5g,%ld,%.1f,%.1f\n", c.name, cellsPerDiameter, r.uMax, c.uInf,
+                 err, r.steps, r.seconds, r.cpuSeconds);
+    std::fclose(f);
+  }
   test::recordValidation(fmt::format("ib_settling_{}_{}cpd", c.name, static_cast<int>(cellsPerDiameter)),
                          "terminal_velocity_rel_error", err, 0, tolerance, "-",
                          std::abs(err) <= tolerance);

@@ -1,0 +1,402 @@
+// The coupled run behind `hfdib run` (case.solver = "coupled"): set-up and checks, the time
+// step, the loop and its outputs (series.csv, bodies.csv, body_names.csv, fields_NNNNN.*).
+#include "solvers/CoupledRun.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <regex>
+
+#include "engine/Errors.h"
+#include "engine/Log.h"
+#include "engine/Output.h"
+#include "engine/RunControl.h"
+#include "engine/Version.h"
+#include "solvers/RunLoop.h"
+#include "solvers/RunOutput.h"
+#include "solvers/coupling/CoupledSystem.h"
+#include "solvers/dem/DemCase.h"
+#include "solvers/fluid/FluidSolver.h"
+
+namespace hfdib {
+namespace fs = std::filesystem;
+
+void declareCoupledParameters(ParameterSet& p) {
+  p.declareReal("coupling.max_body_cells", 0.5, 0.01, 2.0, "cells",
+                "Coupled runs, automatic step (time.dt_fixed = 0): the farthest a body may travel "
+                "in one fluid step, in fluid cells: (v + omega r) dt + a dt^2 / 2 with v, omega "
+                "its speeds, r its bounding radius and a the buoyancy-reduced gravity (1 - rho_f "
+                "/ rho_p) g; applied besides time.cfl and time.dt_max.");
+  p.declareReal("coupling.relaxation_fraction", 0.25, 0.01, 2.0, "-",
+                "Coupled runs, automatic step: at most this fraction of the shortest rotational "
+                "relaxation time (rho_p / rho_f) r^2 / (15 nu) of a free body (r: its "
+                "volume-equivalent radius). Steps above 2 of it are unstable and refused (a "
+                "fixed time.dt_fixed there is an input error); the validation cases use 0.25.");
+}
+
+namespace {
+
+struct CouplingControl {
+  double maxBodyCells = 0.5;
+  double relaxationFraction = 0.25;
+};
+
+/// A coupled case, built and checked. Destroyed in reverse order: the coupling first.
+struct CoupledRun {
+  FluidCase fc;
+  TimeControl tc;
+  OutputControl oc;
+  CouplingControl cc;
+  std::unique_ptr<dem::DemCase> dem;
+  std::unique_ptr<FluidSolver> fluid;
+  std::unique_ptr<coupling::CoupledSystem> coupled;
+  double maxAcceleration = 0;  ///< largest buoyancy-reduced gravity of a free body, m/s^2
+};
+
+/// "case.toml:12: " where a key was set, or "".
+std::string at(const ParameterSet& p, const std::string& key) {
+  const std::string o = p.origin(key);
+  return o.empty() ? "" : o + ": ";
+}
+
+/// The coupling's messages name bodies by index ("body 3"); this names them by their table
+/// ("body.ball", "pour.grains[3]"), with where the body was given in front and the keys of the
+/// densities at the end if withWhere.
+std::string nameBodies(const std::string& message, const dem::DemCase& dc, bool withWhere) {
+  static const std::regex body("body ([0-9]+)");
+  std::smatch m;
+  if (!std::regex_search(message, m, body)) return message;
+  const size_t i = std::stoul(m[1].str());
+  if (i >= dc.bodies().size()) return message;
+  const dem::DemBodyInfo& info = dc.bodies()[i];
+  const std::string named = m.prefix().str() + info.name + m.suffix().str();
+  if (!withWhere) return named;
+  return info.where + named +
+         fmt::format(" (rho_p: material.{}.density, rho_f: fluid.density)", info.material);
+}
+
+/// Gravity acts on the bodies only (weight in the DEM, buoyancy from the coupling).
+void checkNoFluidGravity(const ParameterSet& p, const FluidCase& fc) {
+  const Vec3d g = p.getVec3("dem.gravity"), f = fc.bodyForce;
+  const double gn = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  if (gn == 0) return;
+  const double along = (f[0] * g[0] + f[1] * g[1] + f[2] * g[2]) / gn;
+  if (std::abs(along) <= 1e-12 * gn) return;
+  throw InputError(at(p, "fluid.body_force") +
+                   fmt::format("fluid.body_force = [{}, {}, {}] has a component {:.4g} m/s^2 along "
+                               "dem.gravity = [{}, {}, {}]: in a coupled run gravity acts on the "
+                               "bodies only (their weight and the buoyancy -rho_f V g), the fluid "
+                               "pressure is the dynamic one (docs/METHOD.md, 'Immersed bodies'); "
+                               "set fluid.body_force to 0 along gravity",
+                               f[0], f[1], f[2], along, g[0], g[1], g[2]));
+}
+
+/// Shapes at the coupling resolution (voxel h/2, band 2 h), at least 2 fluid cells across.
+dem::ShapeResolution couplingShapes(double h) {
+  return [h](double smallest) {
+    const double across = smallest / h;
+    if (!(across >= 2))
+      throw InputError(fmt::format(
+          "its smallest dimension {:.4g} m is {:.3g} fluid cells of {:.4g} m; a coupled body needs "
+          "at least 2 cells across (6 or more for its drag, docs/VALIDATION.md): refine "
+          "domain.cells or enlarge the shape",
+          smallest, across, h));
+    return coupling::couplingResolution(across);
+  };
+}
+
+/// Every shape's band covers the cell half-diagonal; every body starts inside the fluid box.
+void checkGeometry(const ParameterSet& p, const CoupledRun& r) {
+  const double h = r.fc.voxelSize, reach = 0.5 * std::sqrt(3.0) * h;
+  const dem::DemSystem& dem = r.dem->system();
+  for (const dem::ContactShape& s : dem.shapes())
+    if (s.levelSet.halfWidth() < reach) {
+      const std::string o = p.groupOrigin("shape", s.name);
+      throw InputError(fmt::format(
+          "{}[shape.{}]: its level-set narrow band ({:.3g} m) is narrower than the fluid cell "
+          "half-diagonal sqrt(3)/2 h = {:.3g} m that the coupling needs (a vdb shape keeps its "
+          "voxels: write it with a band of at least 2 h = {:.3g} m)",
+          o.empty() ? "" : o + ": ", s.name, s.levelSet.halfWidth(), reach, 2 * h));
+    }
+  for (size_t i = 0; i < dem.bodies().size(); ++i) {
+    const Vec3& x = dem.bodies()[i].state.position;
+    for (int a = 0; a < 3; ++a)
+      if (!(x[a] > 0 && x[a] < r.fc.cells[a] * h))
+        throw InputError(fmt::format(
+            "{}{}: its centre [{}, {}, {}] m is outside the fluid box [0, {}] x [0, {}] x [0, {}] m "
+            "(domain.size)",
+            r.dem->bodies()[i].where, r.dem->bodies()[i].name, x[0], x[1], x[2],
+            r.fc.cells[0] * h, r.fc.cells[1] * h, r.fc.cells[2] * h));
+  }
+}
+
+double reducedGravity(const dem::DemSystem& dem, double rhoF) {
+  double a = 0;
+  for (const dem::RigidBody& b : dem.bodies()) {
+    if (!b.movesFreely()) continue;
+    const double rhoP = b.mass / dem.shapes()[b.shape].volume;
+    a = std::max(a, std::abs(1 - rhoF / rhoP) * dem.gravity().norm());
+  }
+  return a;
+}
+
+CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options) {
+  CoupledRun r;
+  r.fc = fluidCaseFromParameters(p);
+  r.tc = timeControlFromParameters(p);
+  r.oc = outputControlFromParameters(p);
+  r.cc = {p.getReal("coupling.max_body_cells"), p.getReal("coupling.relaxation_fraction")};
+  if (r.tc.endTime <= 0 && r.tc.maxSteps == 0)
+    throw InputError("time.end = 0 and time.max_steps = 0: nothing to run");
+  checkNoFluidGravity(p, r.fc);
+  r.dem = std::make_unique<dem::DemCase>(p, fs::path(options.caseSource).parent_path().string(),
+                                         couplingShapes(r.fc.voxelSize));
+  checkGeometry(p, r);
+  r.fluid = std::make_unique<FluidSolver>(r.fc);
+  r.coupled = std::make_unique<coupling::CoupledSystem>(*r.fluid, r.dem->system(), r.fc.density);
+  r.maxAcceleration = reducedGravity(r.dem->system(), r.fc.density);
+  return r;
+}
+
+/// time.dt_fixed, or the fluid's automatic step (time.cfl, time.diffusion_max) limited by the
+/// bodies' travel (coupling.max_body_cells) and their relaxation (coupling.relaxation_fraction);
+/// always capped by time.dt_max and the time left.
+double coupledTimeStep(const CoupledRun& r, const Vec3d& maxVel) {
+  const double dt = chooseTimeStep(*r.fluid, r.tc, maxVel);
+  if (r.tc.dtFixed > 0) return dt;
+  const double h = r.fc.voxelSize, reach = r.cc.maxBodyCells * h;
+  const double v = r.coupled->bodyCourant(1.0) * h, a = r.maxAcceleration;
+  // v t + a t^2 / 2 = reach, in the form without cancellation (also for a = 0).
+  const double denominator = v + std::sqrt(v * v + 2 * a * reach);
+  const double travel = denominator > 0 ? 2 * reach / denominator : 1e300;
+  return std::min({dt, travel, r.cc.relaxationFraction * r.coupled->minRelaxationTime()});
+}
+
+/// The coupling's limits checked before anything is written: a light body is an input error
+/// naming it; so is a fixed step above the stability limit.
+void checkStabilityUpFront(const ParameterSet& p, const CoupledRun& r, double dt) {
+  try {
+    r.coupled->checkStability(dt);
+  } catch (const InputError& e) {
+    throw InputError(nameBodies(e.what(), *r.dem, true));
+  } catch (const SimulationError& e) {
+    if (r.tc.dtFixed <= 0) throw;
+    throw InputError(at(p, "time.dt_fixed") +
+                     fmt::format("time.dt_fixed = {} s: {}", r.tc.dtFixed,
+                                 nameBodies(e.what(), *r.dem, false)));
+  }
+}
+
+void logSetup(const ParameterSet& p, const CoupledRun& r) {
+  const BlockTopology& topo = r.fluid->topology();
+  logger().info("coupled fluid + DEM: grid {} x {} x {} cells, h = {:.4g} m, {} fluid cells in {} "
+                "leaves; fluid density {} kg/m^3, viscosity {} m^2/s",
+                r.fc.cells[0], r.fc.cells[1], r.fc.cells[2], r.fc.voxelSize, topo.fluidCount(),
+                topo.leafCount(), r.fc.density, r.fc.viscosity);
+  r.dem->logSetup();
+  const double tau = r.coupled->minRelaxationTime();
+  logger().info("coupling: shapes' level sets at voxel h/2 = {:.4g} m; shortest rotational "
+                "relaxation time {:.4g} s; step {}",
+                0.5 * r.fc.voxelSize, tau,
+                r.tc.dtFixed > 0 ? fmt::format("time.dt_fixed = {} s", r.tc.dtFixed)
+                                 : fmt::format("automatic (time.cfl = {}, coupling.max_body_cells "
+                                               "= {}, at most {:.4g} s)",
+                                               r.tc.cfl, r.cc.maxBodyCells,
+                                               r.cc.relaxationFraction * tau));
+  if (p.getReal("dem.time_step") > 0)
+    logger().warn("dem.time_step is not used in coupled runs: the DEM sub-steps each fluid step "
+                  "at its stable step");
+  if (r.tc.steadyTolerance > 0) logger().warn("time.steady_tolerance is not used in coupled runs");
+  if (p.getBool("output.scene_vdb"))
+    logger().warn("output.scene_vdb is not written by coupled runs (the fields' `solid` grid "
+                  "shows the bodies)");
+}
+
+/// bodies.csv: one row per body per output step.
+class BodySeries {
+ public:
+  explicit BodySeries(const std::string& path)
+      : csv_(path, {"time", "id", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx",
+                    "wy", "wz", "hydro_fx", "hydro_fy", "hydro_fz", "hydro_tx", "hydro_ty",
+                    "hydro_tz", "contact_fx", "contact_fy", "contact_fz", "contact_tx",
+                    "contact_ty", "contact_tz"}) {}
+  void append(double time, const dem::DemSystem& dem,
+              const std::vector<coupling::HydroLoad>& loads) {
+    for (size_t i = 0; i < dem.bodies().size(); ++i) {
+      const dem::RigidBody& b = dem.bodies()[i];
+      const dem::Quat& q = b.state.orientation;
+      const coupling::HydroLoad load = i < loads.size() ? loads[i] : coupling::HydroLoad{};
+      std::vector<double> row{time, double(i)};
+      auto put = [&row](const Vec3& v) { row.insert(row.end(), {v.x(), v.y(), v.z()}); };
+      put(b.state.position);
+      row.insert(row.end(), {q.w(), q.x(), q.y(), q.z()});
+      put(b.state.velocity);
+      put(b.angularVelocity());
+      put(load.force);
+      put(load.torque);
+      put(dem.contactForces()[i]);
+      put(dem.contactTorques()[i]);
+      csv_.append(row);
+    }
+  }
+
+ private:
+  CsvSeries csv_;
+};
+
+/// Solid fraction per cell: the mean of the indicator lambda over the cell's six faces (faces
+/// covered by the last fluid step's indicator), capped at 1 where bodies touch.
+std::vector<double> solidFraction(const coupling::ImmersedBoundary& ib, const BlockTopology& t) {
+  std::vector<double> solid(t.cellCount(), 0.0);
+  for (const coupling::BodyCover& cover : ib.covers())
+    for (int a = 0; a < 3; ++a)
+      for (const coupling::CoveredFace& f : cover.faces[a]) {
+        const double w = f.lambda / 6.0;
+        solid[f.face] += w;  // face f is the low a-face of cell f ...
+        Coord3 g = t.cellCoord(f.face);
+        g[a] -= 1;  // ... and the high a-face of the cell below it
+        const int64_t below = t.cellIndex(g[0], g[1], g[2]);
+        if (below >= 0) solid[below] += w;
+      }
+  for (double& s : solid) s = std::min(s, 1.0);
+  return solid;
+}
+
+/// Free bodies stay finite and inside the fluid box along its walled axes.
+void checkBodyStates(const CoupledRun& r, const std::string& lastGood) {
+  const auto& bodies = r.dem->system().bodies();
+  const double h = r.fc.voxelSize, t = r.fluid->time();
+  const long step = r.fluid->stepCount();
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    if (!bodies[i].movesFreely()) continue;
+    const dem::BodyState& s = bodies[i].state;
+    const std::string& name = r.dem->bodies()[i].name;
+    if (!s.position.allFinite() || !s.velocity.allFinite() || !s.angularMomentum.allFinite())
+      throw SimulationError(fmt::format("step {} (t = {:.6g} s): the state of {} became NaN/Inf; "
+                                        "stopping. Last good snapshot: {}. Lower the time step.",
+                                        step, t, name, lastGood));
+    for (int a = 0; a < 3; ++a) {
+      const double length = r.fc.cells[a] * h;
+      if (r.fc.periodic(a) || (s.position[a] >= 0 && s.position[a] <= length)) continue;
+      throw SimulationError(fmt::format(
+          "step {} (t = {:.6g} s): {} left the fluid box along {} (centre at {:.4g} m, box [0, "
+          "{:.4g}] m); stopping. Last good snapshot: {}. Keep the bodies in with DEM walls "
+          "([wall.NAME], e.g. kind = \"box\" over the domain)",
+          step, t, name, "xyz"[a], s.position[a], length, lastGood));
+    }
+  }
+}
+
+/// One coupled step; failures name the step, the body or field and the last snapshot.
+int stepChecked(CoupledRun& r, double dt, const std::string& lastGood) {
+  FluidSolver& fluid = *r.fluid;
+  int subSteps = 0;
+  try {
+    subSteps = r.coupled->step(dt);
+  } catch (const SimulationError& e) {
+    throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "
+                                      "Reduce time.cfl, coupling.max_body_cells or time.dt_fixed.",
+                                      nameBodies(e.what(), *r.dem, false), fluid.time(),
+                                      lastGood));
+  }
+  std::string badField;
+  if (!fluid.finite(&badField))
+    throw SimulationError(fmt::format(
+        "step {} (t = {:.6g} s): field '{}' became NaN/Inf; stopping. Last good snapshot: {}. "
+        "Reduce time.cfl, coupling.max_body_cells or time.dt_fixed.",
+        fluid.stepCount(), fluid.time(), badField, lastGood));
+  checkBodyStates(r, lastGood);
+  return subSteps;
+}
+
+RunSummary runLoop(CoupledRun& r, const RunOptions& options) {
+  const std::string& dir = options.outputDir;
+  FluidSolver& fluid = *r.fluid;
+  const dem::DemSystem& dem = r.dem->system();
+  const TimeControl& tc = r.tc;
+  detail::SeriesWriter series(dir + "/series.csv", r.fc, false, {"body_courant", "dem_substeps"});
+  detail::SnapshotWriter snapshots(dir, r.oc);
+  BodySeries bodies(dir + "/bodies.csv");
+  r.dem->writeBodyNames(dir);
+  bodies.append(fluid.time(), dem, r.coupled->hydroLoads());
+  ProgressReporter progress(tc.endTime);
+  std::string lastGood = "none";
+  auto snapshot = [&] {
+    const std::vector<double> solid = solidFraction(r.coupled->immersedBoundary(), fluid.topology());
+    lastGood = snapshots.write(fluid, {{"solid", &solid}});
+    double volume = 0;
+    for (double s : solid) volume += s;
+    logger().debug("snapshot {}: solid volume on the grid {:.5g} m^3", lastGood,
+                   volume * std::pow(r.fc.voxelSize, 3));
+  };
+  double nextSnapshot = r.oc.fieldsInterval > 0 ? r.oc.fieldsInterval : 1e300;
+  long subSteps = 0;
+  bool rowWritten = true, snapped = false;
+  Vec3d maxVel = fluid.maxVelocity();
+  while (!(tc.maxSteps > 0 && fluid.stepCount() >= tc.maxSteps) &&
+         tc.endTime - fluid.time() > 1e-12 * std::max(1.0, tc.endTime)) {
+    const double dt = coupledTimeStep(r, maxVel);
+    const double cfl = fluid.cflNumber(dt, maxVel);
+    const int sub = stepChecked(r, dt, lastGood);
+    subSteps += sub;
+    maxVel = fluid.maxVelocity();
+    const double U = detail::referenceSpeed(r.fc, maxVel);
+    const StepStats& st = fluid.lastStep();
+    rowWritten = fluid.stepCount() % r.oc.seriesEvery == 0;
+    if (rowWritten) {
+      series.append(fluid, dt, cfl, U, {r.coupled->bodyCourant(dt), double(sub)});
+      bodies.append(fluid.time(), dem, r.coupled->hydroLoads());
+    }
+    if (fluid.stepCount() % r.oc.progressEvery == 0)
+      progress.report(fluid.stepCount(), fluid.time(), dt, cfl,
+                      st.maxDivergence * r.fc.voxelSize / U, st.pressureIterations);
+    snapped = fluid.time() >= nextSnapshot - 1e-12 * nextSnapshot;
+    if (snapped) {
+      snapshot();
+      nextSnapshot += r.oc.fieldsInterval;
+    }
+  }
+  if (!rowWritten) bodies.append(fluid.time(), dem, r.coupled->hydroLoads());
+  if (!snapped) snapshot();  // the final state
+  RunSummary summary;
+  summary.steps = fluid.stepCount();
+  summary.time = fluid.time();
+  summary.wallSeconds = progress.wallSeconds();
+  summary.fluidCells = fluid.topology().fluidCount();
+  const coupling::CoupledTimings& ct = r.coupled->timings();
+  logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s (indicator {:.2f} s, DEM {:.2f} s in "
+                "{} sub-steps); bodies in {}/bodies.csv, fields in {}",
+                summary.steps, summary.time, summary.wallSeconds, ct.indicatorSeconds,
+                ct.demSeconds, subSteps, dir, lastGood);
+  return summary;
+}
+
+}  // namespace
+
+RunSummary runCoupledCase(const ParameterSet& params, const RunOptions& options) {
+  if (!options.restartPath.empty())
+    throw InputError("--restart: coupled cases (case.solver = \"coupled\") have no checkpoints "
+                     "yet");
+  logger().info("HFDIB-VDB {} | case {}", HFDIB_VERSION, options.caseSource);
+  CoupledRun r = buildCoupledRun(params, options);
+  logSetup(params, r);
+  const double dt0 = coupledTimeStep(r, r.fluid->maxVelocity());
+  checkStabilityUpFront(params, r, dt0);
+  if (options.dryRun) {
+    const double demStep = r.dem->stableTimeStep();
+    logger().info("dry run: case is valid; {} bodies, first time step {:.4g} s, DEM sub-steps {}",
+                  r.dem->bodies().size(), dt0,
+                  demStep > 1e100 ? std::string("one per fluid step (no contact partners)")
+                                  : fmt::format("of at most {:.4g} s", demStep));
+    RunSummary summary;
+    summary.fluidCells = r.fluid->topology().fluidCount();
+    return summary;
+  }
+  detail::prepareRunFolder(params, options);
+  return runLoop(r, options);
+}
+
+}  // namespace hfdib

@@ -1,0 +1,22 @@
+#pragma once
+// `hfdib run` with case.solver = "coupled": the fluid of the domain, fluid, boundary, pressure,
+// momentum and initial keys and the DEM bodies of the [material|shape|wall|body|pour.NAME] tables
+// and dem.* keys, advanced together by coupling::CoupledSystem (the HFDIB immersed boundary,
+// docs/METHOD.md "Immersed bodies"). Shapes get their level sets at the coupling resolution
+// (coupling::couplingResolution: voxel h/2, band 2 h); the time step is the fluid's (time.*),
+// or automatic with the coupling.* limits. Outputs: series.csv, bodies.csv, body_names.csv and
+// fields_NNNNN.vdb/.xmf with the solid fraction `solid`.
+#include "engine/Parameters.h"
+#include "solvers/Simulation.h"
+
+namespace hfdib {
+
+/// Declares the coupling.* keys.
+void declareCoupledParameters(ParameterSet& params);
+
+/// Runs a coupled case. Throws InputError (bad case: also a body lighter than the fluid, a fixed
+/// step above the coupling's stability limit, a body outside the fluid box), SimulationError
+/// (NaN, solver failure, a body leaving the fluid box), IoError.
+RunSummary runCoupledCase(const ParameterSet& params, const RunOptions& options);
+
+}  // namespace hfdib
