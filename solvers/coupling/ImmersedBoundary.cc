@@ -193,7 +193,6 @@ void ImmersedBoundary::addSource(FaceField& rhs, double dt) {
       const Vec3 ea = Vec3::Unit(a);
       for (const SourceFace& s : sources_[b][a]) {
         rhs[a][s.face] += dt * s.value;
-        sourceField_[a][s.face] += s.value;
         force += s.value * ea;
         torque += s.value * Vec3(s.r[0], s.r[1], s.r[2]).cross(ea);
       }
@@ -216,7 +215,11 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
       const std::vector<CoveredFace>& faces = covers_[b].faces[a];
       const std::vector<double> target = targets(u, a, body, faces);
       std::vector<double>& ua = u[a];
+      // This body's own carried-over source by face (a face two bodies share carries one value
+      // per body; a shared sum would be fed back into both and grow).
       const std::vector<double>* carried = haveSource ? &sourceField_[a] : nullptr;
+      if (carried)
+        for (const SourceFace& s : sources_[b][a]) sourceField_[a][s.face] = s.value;
       std::vector<SourceFace>& out = next[b][a];
       out.resize(faces.size());
       total += tbb::parallel_deterministic_reduce(
@@ -244,6 +247,8 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
             return acc;
           },
           [](ForcingSums x, const ForcingSums& y) { return x += y; });
+      if (carried)
+        for (const SourceFace& s : sources_[b][a]) sourceField_[a][s.face] = 0;
     }
     HydroLoad& load = loads_[b];
     for (int k = 0; k < 3; ++k) {
@@ -262,11 +267,6 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
         load.torque[k] += (inside[b][3 + k] - insideMomentum_[b][3 + k]) / dt;
       }
   }
-  // Clear this step's carried-over field (only the faces it touched) and keep the new sources.
-  for (const auto& body : sources_)
-    for (int a = 0; a < 3; ++a)
-      if (!sourceField_[a].empty())
-        for (const SourceFace& s : body[a]) sourceField_[a][s.face] = 0;
   sources_ = std::move(next);
   sourceLoads_.clear();
   insideMomentum_ = std::move(inside);

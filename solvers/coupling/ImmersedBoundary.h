@@ -135,7 +135,7 @@ class ImmersedBoundary {
     float r[3] = {0, 0, 0};
   };
   std::vector<std::array<std::vector<SourceFace>, 3>> sources_;
-  FaceField sourceField_;           ///< the carried-over source by face during a step (else 0)
+  FaceField sourceField_;  ///< one body's carried-over source by face while it is forced (else 0)
   std::vector<HydroLoad> sourceLoads_;  ///< load of the carried-over source this step
   bool havePrevious_ = false;
 };

@@ -105,6 +105,45 @@ void checkArray(double cpd, double boxInDiameters) {
   EXPECT_LE(std::abs(err), 0.03);
 }
 
+// Two fixed spheres 0.2 cells apart across the flow in the array's cell: their forcing bands
+// overlap, so faces carry a source from each body. Momentum balance (exact at steady state): the
+// two forces add up to rho g L^3; by symmetry they are equal.
+TEST(PeriodicArray, TwoNearlyTouchingSpheres) {
+  const double D = 1, R = 0.5, nu = 1, g = 1e-3, cpd = 8;
+  const int n = 24;
+  const double h = D / cpd, L = n * h;
+  ParameterSet p = makeParameterSet();
+  for (const std::string& o :
+       {fmt::format("domain.cells=[{},{},{}]", n, n, n),
+        fmt::format("domain.size=[{:.17g},{:.17g},{:.17g}]", L, L, L),
+        fmt::format("fluid.viscosity={}", nu), fmt::format("fluid.body_force=[{},0,0]", g),
+        std::string("pressure.tolerance=1e-9"), std::string("momentum.tolerance=1e-9")})
+    p.applyOverride(o);
+  for (const char* f : {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"})
+    p.applyOverride(fmt::format("boundary.{}.type=periodic", f));
+  FluidSolver solver(fluidCaseFromParameters(p));
+  ImmersedBoundary ib(solver.mac(), 1.0);
+  std::vector<ImmersedBody> bodies(2);
+  const double offset = R + 0.1 * h;  // centre to the symmetry plane
+  for (int b = 0; b < 2; ++b) {
+    bodies[b].levelSet = buildLevelSet(SphereShape{R}, couplingResolution(cpd));
+    bodies[b].pose.position_m = Vec3(0.5 * L, 0.5 * L + (b ? offset : -offset), 0.5 * L);
+  }
+  ib.project(bodies);
+  solver.setSource([&](FaceField& rhs, double dt) { ib.addSource(rhs, dt); });
+  solver.setForcing([&](FaceField& u, double dt) { ib.applyForcing(u, dt, bodies); });
+  test::advance(solver, 1.0 * L * L / nu, 1e-2, 0.5, 0.25, 0, 1e-8);
+  const double F = g * L * L * L;
+  const double f0 = ib.loads()[0].force.x() / F, f1 = ib.loads()[1].force.x() / F;
+  fmt::print("two spheres 0.2 h apart: F / (rho g L^3) = {:.6f} + {:.6f} = {:.6f}\n", f0, f1, f0 + f1);
+  std::fflush(stdout);
+  // 1e-3 as for the single sphere (the mean flow is still relaxing by ~1e-4 at the end).
+  test::recordValidation("ib_two_spheres_0.2h_8cpd", "force_sum_over_body_force", f0 + f1, 1.0, 1e-3,
+                         "-", std::abs(f0 + f1 - 1) <= 1e-3);
+  EXPECT_NEAR(f0 + f1, 1.0, 1e-3);
+  EXPECT_NEAR(f0, f1, 1e-3);
+}
+
 // Galilean invariance of the moving-body forcing: the array at Re ~ 1.4 is first brought to a
 // steady state with the sphere fixed; then the whole flow is shifted by V = -U (the fluid far from
 // the sphere comes nearly to rest, as around a settling sphere) and the sphere translates at V
