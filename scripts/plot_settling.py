@@ -16,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 
 def main():
@@ -43,6 +44,7 @@ def main():
         ax_t.plot([float(r["t_s"]) for r in rows], [float(r["w_m_s"]) for r in rows],
                   label=f"{int(n)} cells/D")
     ax_t.axhline(u_ref, color="k", ls="--", label="ten Cate et al. 2002, u_inf")
+    ax_t.set_ylim(0, 1.1 * u_ref)
     ax_t.set_xlabel("t (s)")
     ax_t.set_ylabel("settling speed (m/s)")
     ax_t.set_title(f"ten Cate {case}: settling speed")
@@ -65,6 +67,13 @@ def main():
     ax_c.set_xlabel("CPU time (s, both threads)")
     ax_c.set_ylabel("|error| (%)")
     ax_c.set_title("error against cost")
+    for ax in (ax_n, ax_c):
+        ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.set_yticks([2, 3, 4, 6, 8, 10])
+    ax_n.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax_n.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax_n.set_xticks(cpds)
     fig.tight_layout()
     out = os.path.join("docs", f"settling_{case}.png")
     fig.savefig(out, dpi=110)

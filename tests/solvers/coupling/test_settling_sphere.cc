@@ -122,7 +122,9 @@ double envOr(const char* key, double fallback) {
 }
 
 // Case and resolution from HFDIB_SETTLE_CASE (0-3 for E1-E4, default E1) and HFDIB_SETTLE_CPD
-// (default 8); the limit is the 3 % (8 cells per diameter is 9 % slow, docs/VALIDATION.md).
+// (default 8), HFDIB_SETTLE_CFL (default 0.4), HFDIB_SETTLE_ADVECTION (central / van_leer); the
+// limit is the 3 % (E4 is 6.4 % slow at 8 cells per diameter, 4.5 % at 16;
+// docs/VALIDATION.md). Trajectories and a runs table go to build/validation/settling/.
 TEST(SettlingSphere, TenCate) {
   check(static_cast<int>(envOr("HFDIB_SETTLE_CASE", 0)), envOr("HFDIB_SETTLE_CPD", 8),
         envOr("HFDIB_SETTLE_TOL", 0.03));
