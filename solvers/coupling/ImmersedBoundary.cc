@@ -80,19 +80,28 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
         if (!topo.insideBox(i, j, k)) continue;
         const int64_t c = topo.cellIndex(i, j, k);
         if (c < 0) continue;
+        // The cell's three faces lie within h/2 of its centre and phi is 1-Lipschitz: one lookup
+        // decides cells wholly outside the band, or wholly inside the body (lambda = 1).
+        const Vec3 centre((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h);
+        const double phiCentre = field.distance(body.pose.toBody(centre));
+        if (phiCentre >= reach + 0.5 * h) continue;
+        const bool deep = phiCentre <= -reach - 0.5 * h;
         for (int a = 0; a < 3; ++a) {
           if (mac_.kind(a)[c] != kUnknown) continue;
-          Vec3 x((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h);
+          Vec3 x = centre;
           x[a] -= 0.5 * h;
-          Vec3 g;
-          const double phi = field.distanceAndGradient(body.pose.toBody(x), &g);
-          if (phi >= reach) continue;
-          double lambda = 1;
-          const double norm = g.norm();
-          const Vec3 n = norm > 0 ? Vec3(body.pose.rotation * g / norm) : Vec3::UnitX();
-          if (phi > -reach) {
-            const double kappa = field.curvatureSum(body.pose.toBody(x), delta);
-            lambda = planeCutFraction(n, phi + kappa * h * h / 24, h);
+          double phi = phiCentre, lambda = 1;
+          Vec3 n = Vec3::UnitX();  // used for faces outside the surface only
+          if (!deep) {
+            Vec3 g;
+            phi = field.distanceAndGradient(body.pose.toBody(x), &g);
+            if (phi >= reach) continue;
+            const double norm = g.norm();
+            if (norm > 0) n = body.pose.rotation * g / norm;
+            if (phi > -reach) {
+              const double kappa = field.curvatureSum(body.pose.toBody(x), delta);
+              lambda = planeCutFraction(n, phi + kappa * h * h / 24, h);
+            }
           }
           const double weight = mode_ == ForcingMode::Volume ? lambda
                                 : phi <= 0                    ? 1.0
@@ -129,7 +138,8 @@ void ImmersedBoundary::project(const std::vector<ImmersedBody>& bodies) {
     sources_.clear();
   }
   covers_.resize(bodies.size());
-  for (size_t b = 0; b < bodies.size(); ++b) covers_[b] = coverBody(bodies[b]);
+  // Bodies in parallel (each cover is itself built in parallel slabs, in a fixed order).
+  tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) { covers_[b] = coverBody(bodies[b]); });
 }
 
 double ImmersedBoundary::sample(const FaceField& u, int a, const Vec3& x) const {

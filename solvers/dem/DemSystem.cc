@@ -165,9 +165,47 @@ int DemSystem::advance(double dtOuter, const std::vector<Vec3>* f, const std::ve
   if (!finalized_) finalize();
   extForce_ = f ? *f : std::vector<Vec3>{};
   extTorque_ = t ? *t : std::vector<Vec3>{};
-  const int steps = std::max(1, static_cast<int>(std::ceil(dtOuter / stableTimeStep() - 1e-9)));
+  int steps = std::max(1, static_cast<int>(std::ceil(dtOuter / stableTimeStep() - 1e-9)));
+  // Nothing for the contact time scale to resolve: one step (exact for the held forces).
+  if (steps > 1 && contactFree(dtOuter)) steps = 1;
   for (int s = 0; s < steps; ++s) step(dtOuter / steps);
   return steps;
+}
+
+bool DemSystem::contactFree(double dt) const {
+  if (colloids_) return false;  // long-range forces: keep resolving them
+  const int n = static_cast<int>(bodies_.size());
+  double range = 0, maxSpacing = 0;
+  for (const ContactShape& s : shapes_) maxSpacing = std::max(maxSpacing, s.spacing);
+  for (const PairLaw& l : laws_) range = std::max(range, l.adhesionRange);
+  const double margin = range + 0.3 * maxSpacing;  // computeForces' candidate margin
+  // Reach of each body over dt: |v| dt + |a| dt^2 / 2 with the held force and gravity (exact for
+  // the translation; the bounding sphere is about the centre, so rotation does not widen it).
+  std::vector<Vec3> centres(n);
+  std::vector<double> radii(n);
+  for (int i = 0; i < n; ++i) {
+    const RigidBody& b = bodies_[i];
+    double reach = 0;
+    if (b.kind == BodyKind::Free) {
+      Vec3 a = options_.gravity + force_[i] / b.mass;
+      if (!extForce_.empty()) a += extForce_[i] / b.mass;
+      reach = b.state.velocity.norm() * dt + 0.5 * a.norm() * dt * dt;
+    } else if (b.kind == BodyKind::Prescribed) {
+      reach = b.state.velocity.norm() * dt;
+    }
+    centres[i] = b.state.position;
+    radii[i] = shapes_[b.shape].boundingRadius + 1.01 * reach;
+  }
+  for (const CandidatePair& p : findPairs(centres, radii, margin, options_.box))
+    if (bodies_[p.i].movesFreely() || bodies_[p.j].movesFreely()) return false;
+  for (int i = 0; i < n; ++i) {
+    if (!bodies_[i].movesFreely()) continue;
+    for (const Wall& wall : walls_) {
+      if (wall.kind != Wall::Kind::Plane) return false;  // level-set walls: not checked here
+      if (wall.normal.normalized().dot(centres[i] - wall.point) <= radii[i] + margin) return false;
+    }
+  }
+  return true;
 }
 
 double DemSystem::kineticEnergy() const {

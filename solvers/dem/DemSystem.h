@@ -76,8 +76,9 @@ class DemSystem {
   /// One DEM step of dt.
   void step(double dt);
   /// Advances by dtOuter in sub-steps no longer than the stable DEM step; external forces and
-  /// torques (per body, e.g. from the fluid) are held constant over the sub-steps. Returns the
-  /// number of sub-steps.
+  /// torques (per body, e.g. from the fluid) are held constant over the sub-steps. When no
+  /// contact can occur within dtOuter (contactFree), it is one step: a settling suspension pays
+  /// for the contact time scale only while bodies are close. Returns the number of sub-steps.
   int advance(double dtOuter, const std::vector<Vec3>* externalForce = nullptr,
               const std::vector<Vec3>* externalTorque = nullptr);
 
@@ -107,6 +108,9 @@ class DemSystem {
   void computeForces(double dt);
   std::vector<Motion> predictMotion(double dt) const;
   std::vector<WorkItem> gatherWork(double margin) const;
+  /// True when no two bodies and no body and plane wall can come within the contact margin over
+  /// dt (bounded reach; no colloidal forces, no level-set walls): advance() then takes one step.
+  bool contactFree(double dt) const;
   std::vector<RegionResult> evaluateWork(const WorkItem& item, const std::vector<Motion>& motion,
                                          const NarrowPhaseOptions& options, double dt);
   void sumResults(const std::vector<WorkItem>& items,

@@ -115,25 +115,39 @@ TEST(DemDynamics, TorqueFreeRotation) {
   EXPECT_TRUE(flipped) << "the intermediate-axis instability did not appear";
 }
 
-TEST(DemDynamics, SubSteppingHoldsExternalForce) {
-  // advance(dt_fluid) splits a fluid step into DEM steps no longer than the stable one and holds
-  // the external force constant: a free sphere under a constant force F moves x = F T^2 / (2 m)
-  // (velocity Verlet is exact for a constant force) with ceil(T / dt_stable) sub-steps.
+// advance(dt_fluid) splits a fluid step into DEM steps no longer than the stable one and holds
+// the external force constant: a free sphere under a constant force F moves x = F T^2 / (2 m)
+// (velocity Verlet is exact for a constant force). With a second sphere within reach it takes
+// ceil(T / dt_stable) sub-steps; alone (no contact possible within T) one step.
+double subSteppedShift(bool neighbour, int* subSteps, double* reference) {
   DemSystem dem(DemOptions{});
   const double r = 5e-3;
   const int shape = dem.addShape(testutil::sphereShape(r, 8, r / 4));
   const int mat = dem.addMaterial(testutil::softMaterial(0.5));
   dem.addBody(shape, mat, Vec3::Zero(), Quat::Identity());
+  // 1.05 r behind the first sphere's path: candidate, but never touching within T.
+  if (neighbour) dem.addBody(shape, mat, Vec3(0, 0, 2.05 * r), Quat::Identity(), BodyKind::Fixed);
   const double stable = dem.stableTimeStep();
   const double outer = 7.3 * stable;
-  const std::vector<Vec3> force{Vec3(1e-3, 0, 0)}, torque{Vec3::Zero()};
-  const int sub = dem.advance(outer, &force, &torque);
-  const double m = dem.bodies()[0].mass;
-  const double x = dem.bodies()[0].state.position.x(), ref = 1e-3 * outer * outer / (2 * m);
-  fmt::print("sub-steps {} (outer {:.3e} s, stable {:.3e} s); x = {:.6e} m, F T^2/2m = {:.6e}\n",
-             sub, outer, stable, x, ref);
+  std::vector<Vec3> force(dem.bodies().size(), Vec3::Zero()), torque(force.size(), Vec3::Zero());
+  force[0] = Vec3(1e-3, 0, 0);
+  *subSteps = dem.advance(outer, &force, &torque);
+  *reference = 1e-3 * outer * outer / (2 * dem.bodies()[0].mass);
+  fmt::print("{}: sub-steps {} (outer {:.3e} s, stable {:.3e} s); x = {:.6e} m, F T^2/2m = {:.6e}\n",
+             neighbour ? "with a neighbour" : "alone", *subSteps, outer, stable,
+             dem.bodies()[0].state.position.x(), *reference);
+  return dem.bodies()[0].state.position.x();
+}
+
+TEST(DemDynamics, SubSteppingHoldsExternalForce) {
+  int sub = 0;
+  double ref = 0;
+  const double xNear = subSteppedShift(true, &sub, &ref);
   EXPECT_EQ(sub, 8);
-  EXPECT_NEAR(x / ref, 1.0, 1e-12);
+  EXPECT_NEAR(xNear / ref, 1.0, 1e-12);
+  const double xAlone = subSteppedShift(false, &sub, &ref);
+  EXPECT_EQ(sub, 1);
+  EXPECT_NEAR(xAlone / ref, 1.0, 1e-12);
 }
 
 /// A small pour (spheres into a box of planes) run for a number of steps.
