@@ -43,6 +43,42 @@ struct BodyDistance {
   }
 };
 
+constexpr double kNotDeep = 1e300;
+
+/// lambda, weight, phi, normal and arm of the face at x (false: not covered). deepPhi: the
+/// cell-centre distance when the whole cell is inside the body (lambda = 1, no lookup), else
+/// kNotDeep. delta: the level-set voxel (curvature stencil).
+bool classifyFace(const BodyDistance& field, const ImmersedBody& body, const Vec3& x,
+                  double deepPhi, double h, double delta, ForcingMode mode, CoveredFace* f) {
+  const double reach = 0.5 * std::sqrt(3.0) * h;
+  double phi = deepPhi, lambda = 1;
+  Vec3 n = Vec3::UnitX();  // used for faces outside the surface only
+  if (deepPhi == kNotDeep) {
+    Vec3 g;
+    phi = field.distanceAndGradient(body.pose.toBody(x), &g);
+    if (phi >= reach) return false;
+    const double norm = g.norm();
+    if (norm > 0) n = body.pose.rotation * g / norm;
+    if (phi > -reach) {
+      const double kappa = field.curvatureSum(body.pose.toBody(x), delta);
+      lambda = planeCutFraction(n, phi + kappa * h * h / 24, h);
+    }
+  }
+  const double weight = mode == ForcingMode::Volume ? lambda
+                        : phi <= 0                    ? 1.0
+                                                      : 1 - phi / reach;
+  if (weight <= 0) return false;
+  const Vec3 r = x - body.pose.position_m;
+  f->lambda = static_cast<float>(lambda);
+  f->phi = static_cast<float>(phi);
+  f->weight = static_cast<float>(weight);
+  for (int k = 0; k < 3; ++k) {
+    f->r[k] = static_cast<float>(r[k]);
+    f->normal[k] = static_cast<float>(n[k]);
+  }
+  return true;
+}
+
 }  // namespace
 
 ImmersedBoundary::ImmersedBoundary(const MacGrid& mac, double fluidDensity, ForcingMode mode)
@@ -90,34 +126,11 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
           if (mac_.kind(a)[c] != kUnknown) continue;
           Vec3 x = centre;
           x[a] -= 0.5 * h;
-          double phi = phiCentre, lambda = 1;
-          Vec3 n = Vec3::UnitX();  // used for faces outside the surface only
-          if (!deep) {
-            Vec3 g;
-            phi = field.distanceAndGradient(body.pose.toBody(x), &g);
-            if (phi >= reach) continue;
-            const double norm = g.norm();
-            if (norm > 0) n = body.pose.rotation * g / norm;
-            if (phi > -reach) {
-              const double kappa = field.curvatureSum(body.pose.toBody(x), delta);
-              lambda = planeCutFraction(n, phi + kappa * h * h / 24, h);
-            }
-          }
-          const double weight = mode_ == ForcingMode::Volume ? lambda
-                                : phi <= 0                    ? 1.0
-                                                              : 1 - phi / reach;
-          if (weight <= 0) continue;
-          const Vec3 r = x - body.pose.position_m;
           CoveredFace f;
-          f.face = c;
-          f.lambda = static_cast<float>(lambda);
-          f.phi = static_cast<float>(phi);
-          f.weight = static_cast<float>(weight);
-          for (int k = 0; k < 3; ++k) {
-            f.r[k] = static_cast<float>(r[k]);
-            f.normal[k] = static_cast<float>(n[k]);
+          if (classifyFace(field, body, x, deep ? phiCentre : kNotDeep, h, delta, mode_, &f)) {
+            f.face = c;
+            slabs[s].faces[a].push_back(f);
           }
-          slabs[s].faces[a].push_back(f);
         }
       }
   });

@@ -116,6 +116,7 @@ class ImmersedBoundary {
 
  private:
   BodyCover coverBody(const ImmersedBody& body) const;
+
   /// Target velocities of body b's covered faces of component a (reads u only).
   std::vector<double> targets(const FaceField& u, int a, const ImmersedBody& body,
                               const std::vector<CoveredFace>& faces) const;
