@@ -78,7 +78,19 @@ int CoupledSystem::step(double dt) {
   syncBodies();
   ib_.project(bodies_);
   timings_.indicatorSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
-  fluid_.step(dt);
+  try {
+    fluid_.step(dt);
+  } catch (const SimulationError& e) {
+    // Say what the coupling was doing: a blow-up here is usually a step too long for the
+    // explicit advection or coupling (docs/VALIDATION.md, stability rows).
+    const Vec3d v = fluid_.maxVelocity();
+    throw SimulationError(fmt::format(
+        "{} [coupled step at t = {:.4g} s, dt = {:.4g} s: fluid Courant max|u_a| dt / h = {:.3g}, "
+        "body Courant {:.3g} cells, dt / relaxation time = {:.3g}; a shorter step is the usual "
+        "remedy]", e.what(), fluid_.time(), dt,
+        dt * std::max({v[0], v[1], v[2]}) / fluid_.topology().voxelSize(), bodyCourant(dt),
+        dt / minRelaxationTime()));
+  }
   const auto& loads = ib_.loads();
   const Vec3 g = dem_.gravity();
   std::vector<Vec3> force(loads.size()), torque(loads.size());
