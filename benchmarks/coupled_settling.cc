@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "geometry/Shapes.h"
 #include "solvers/Simulation.h"
@@ -23,10 +24,13 @@ using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
   if (argc < 5) {
-    fmt::print(stderr, "usage: bench_coupled_settling N CELLS_PER_D THREADS STEPS\n");
+    fmt::print(stderr, "usage: bench_coupled_settling N CELLS_PER_D THREADS STEPS [settle]\n"
+                       "  settle: DEM walls on the six box faces; runs until every body is slower\n"
+                       "  than 1 mm/s (at most STEPS steps), printing progress\n");
     return 2;
   }
-  const int n = std::stoi(argv[1]), threads = std::stoi(argv[3]), steps = std::stoi(argv[4]);
+  const int n = std::stoi(argv[1]), threads = std::stoi(argv[3]);
+  int steps = std::stoi(argv[4]);
   const double cpd = std::stod(argv[2]);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   const double D = 1e-3, h = D / cpd, pitch = 1.75 * D;  // lattice at solid fraction ~0.1
@@ -63,6 +67,12 @@ int main(int argc, char** argv) {
                      (l + 0.5) * pitch + 0.25 * D + jitter(rng)),
                 dem::Quat::Identity());
   }
+  const bool settle = argc > 5 && std::string(argv[5]) == "settle";
+  if (settle)  // a closed box for the bodies too: the fluid walls do not stop them
+    for (int a = 0; a < 3; ++a) {
+      dem.addWall({dem::Wall::Kind::Plane, Vec3::Unit(a), Vec3::Zero(), {}, {}, mat});
+      dem.addWall({dem::Wall::Kind::Plane, -Vec3::Unit(a), Vec3::Constant(cells * h), {}, {}, mat});
+    }
   coupling::CoupledSystem coupled(fluid, dem, 1000);
   const double setup = std::chrono::duration<double>(Clock::now() - t0).count();
   // dt as `hfdib run` chooses it for a coupled case: at most a quarter of the rotational
@@ -78,7 +88,27 @@ int main(int argc, char** argv) {
     const double dt =
         std::min(dtTau, (-vmax + std::sqrt(vmax * vmax + accel * h)) / accel);
     const auto ts = Clock::now();
-    sub += coupled.step(dt);
+    const int substeps = coupled.step(dt);
+    sub += substeps;
+    if (settle) {
+      double speed = 0, zMean = 0;
+      for (const dem::RigidBody& b : dem.bodies()) {
+        speed = std::max(speed, b.state.velocity.norm());
+        zMean += b.state.position.z() / dem.bodies().size();
+      }
+      if (s % 50 == 0)
+        fmt::print("  step {} t {:.4f} s dt {:.2e} max speed {:.3e} m/s mean z {:.3f} mm, DEM sub-steps "
+                   "{}, wall {:.0f} s\n", s, fluid.time(), dt, speed, 1e3 * zMean, substeps,
+                   std::chrono::duration<double>(Clock::now() - t0).count());
+      std::fflush(stdout);
+      if (s > 10 && speed < 1e-3) {
+        fmt::print("settled: step {}, t {:.4f} s, wall {:.0f} s\n", s, fluid.time(),
+                   std::chrono::duration<double>(Clock::now() - t0).count());
+        steps = s + 1;
+        total += std::chrono::duration<double>(Clock::now() - ts).count();
+        break;
+      }
+    }
     total += std::chrono::duration<double>(Clock::now() - ts).count();
     const StepStats& st = fluid.lastStep();
     fluidS += st.secondsTotal - st.secondsForcing;
