@@ -76,8 +76,8 @@ int main(int argc, char** argv) {
   coupling::CoupledSystem coupled(fluid, dem, 1000);
   const double setup = std::chrono::duration<double>(Clock::now() - t0).count();
   // dt as `hfdib run` chooses it for a coupled case: at most a quarter of the rotational
-  // relaxation time (rho_p / rho_f) R^2 / (15 nu), and no body moving more than half a cell,
-  // |v| dt + a dt^2 / 2 <= h / 2 with a = (1 - rho_f / rho_p) g.
+  // relaxation time (rho_p / rho_f) R^2 / (15 nu), no body moving more than half a cell,
+  // |v| dt + a dt^2 / 2 <= h / 2 with a = (1 - rho_f / rho_p) g ...
   const double dtTau = 0.25 * 2.5 * 0.25 * D * D / (15 * 1e-6);
   const double accel = (1 - 1000.0 / 2500.0) * 9.81;
   double fluidS = 0, forcingS = 0, total = 0;
@@ -85,8 +85,11 @@ int main(int argc, char** argv) {
   for (int s = 0; s < steps; ++s) {
     double vmax = 0;
     for (const dem::RigidBody& b : dem.bodies()) vmax = std::max(vmax, b.state.velocity.norm());
-    const double dt =
-        std::min(dtTau, (-vmax + std::sqrt(vmax * vmax + accel * h)) / accel);
+    // ... and a fluid CFL number of 0.5 (the fluid keeps moving after the bodies stop).
+    const Vec3d uf = fluid.maxVelocity();
+    const double ufMax = std::max({uf[0], uf[1], uf[2], 1e-12});
+    const double dt = std::min({dtTau, (-vmax + std::sqrt(vmax * vmax + accel * h)) / accel,
+                                0.5 * h / ufMax});
     const auto ts = Clock::now();
     const int substeps = coupled.step(dt);
     sub += substeps;
