@@ -164,8 +164,7 @@ void DemSystem::sumResults(const std::vector<WorkItem>& items,
   }
 }
 
-void DemSystem::computeForces(double dt) {
-  const std::vector<Motion> motion = predictMotion(dt);
+NarrowPhaseOptions DemSystem::narrowPhaseOptions() const {
   double range = 0, maxSpacing = 0;
   for (const ContactShape& s : shapes_) maxSpacing = std::max(maxSpacing, s.spacing);
   for (const PairLaw& l : laws_) range = std::max(range, l.adhesionRange);
@@ -177,6 +176,12 @@ void DemSystem::computeForces(double dt) {
   NarrowPhaseOptions npo;
   npo.refineBelow = range + 0.05 * maxSpacing;
   npo.margin = npo.refineBelow + 0.25 * maxSpacing;
+  return npo;
+}
+
+void DemSystem::computeForces(double dt) {
+  const std::vector<Motion> motion = predictMotion(dt);
+  const NarrowPhaseOptions npo = narrowPhaseOptions();
   const std::vector<WorkItem> items = gatherWork(npo.margin);
   stats_ = {};
   stats_.candidatePairs = items.size();

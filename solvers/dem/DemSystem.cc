@@ -1,5 +1,7 @@
 #include "solvers/dem/DemSystem.h"
 
+#include "solvers/dem/NarrowPhase.h"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -175,10 +177,7 @@ int DemSystem::advance(double dtOuter, const std::vector<Vec3>* f, const std::ve
 bool DemSystem::contactFree(double dt) const {
   if (colloids_) return false;  // long-range forces: keep resolving them
   const int n = static_cast<int>(bodies_.size());
-  double range = 0, maxSpacing = 0;
-  for (const ContactShape& s : shapes_) maxSpacing = std::max(maxSpacing, s.spacing);
-  for (const PairLaw& l : laws_) range = std::max(range, l.adhesionRange);
-  const double margin = range + 0.3 * maxSpacing;  // computeForces' candidate margin
+  const double margin = narrowPhaseOptions().margin;  // computeForces' candidate margin
   // Reach of each body over dt: |v| dt + |a| dt^2 / 2 with the held force and gravity (exact for
   // the translation; the bounding sphere is about the centre, so rotation does not widen it).
   std::vector<Vec3> centres(n);

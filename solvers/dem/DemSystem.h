@@ -108,6 +108,8 @@ class DemSystem {
   void computeForces(double dt);
   std::vector<Motion> predictMotion(double dt) const;
   std::vector<WorkItem> gatherWork(double margin) const;
+  /// Candidate margin and refinement distance of the narrow phase (shape spacing, adhesion).
+  NarrowPhaseOptions narrowPhaseOptions() const;
   /// True when no two bodies and no body and plane wall can come within the contact margin over
   /// dt (bounded reach; no colloidal forces, no level-set walls): advance() then takes one step.
   bool contactFree(double dt) const;

@@ -28,15 +28,9 @@ double hasimotoK(double c) {
               3.0734 * std::pow(x, 10));
 }
 
-struct ArrayResult {
-  double k = 0, kRef = 0, forceRatio = 0, seconds = 0;
-  long steps = 0;
-};
-
-ArrayResult runArray(double cellsPerDiameter, double boxInDiameters) {
-  const double D = 1, R = 0.5, nu = 1, g = 1e-3;
-  const int n = static_cast<int>(std::lround(boxInDiameters * cellsPerDiameter));
-  const double h = D / cellsPerDiameter, L = n * h;
+/// The triply periodic cube of n^3 cells and side L, viscosity nu, driven by a body force g along
+/// x, with solver tolerances 1e-9 (all tests of this file).
+FluidCase periodicBox(int n, double L, double nu, double g) {
   ParameterSet p = makeParameterSet();
   for (const std::string& o :
        {fmt::format("domain.cells=[{},{},{}]", n, n, n),
@@ -46,7 +40,19 @@ ArrayResult runArray(double cellsPerDiameter, double boxInDiameters) {
     p.applyOverride(o);
   for (const char* f : {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"})
     p.applyOverride(fmt::format("boundary.{}.type=periodic", f));
-  FluidSolver solver(fluidCaseFromParameters(p));
+  return fluidCaseFromParameters(p);
+}
+
+struct ArrayResult {
+  double k = 0, kRef = 0, forceRatio = 0, seconds = 0;
+  long steps = 0;
+};
+
+ArrayResult runArray(double cellsPerDiameter, double boxInDiameters) {
+  const double D = 1, R = 0.5, nu = 1, g = 1e-3;
+  const int n = static_cast<int>(std::lround(boxInDiameters * cellsPerDiameter));
+  const double h = D / cellsPerDiameter, L = n * h;
+  FluidSolver solver(periodicBox(n, L, nu, g));
   const char* mode = std::getenv("HFDIB_IB_MODE");
   ImmersedBoundary ib(solver.mac(), 1.0,
                       mode && std::string(mode) == "volume" ? ForcingMode::Volume
@@ -112,16 +118,7 @@ TEST(PeriodicArray, TwoNearlyTouchingSpheres) {
   const double D = 1, R = 0.5, nu = 1, g = 1e-3, cpd = 8;
   const int n = 24;
   const double h = D / cpd, L = n * h;
-  ParameterSet p = makeParameterSet();
-  for (const std::string& o :
-       {fmt::format("domain.cells=[{},{},{}]", n, n, n),
-        fmt::format("domain.size=[{:.17g},{:.17g},{:.17g}]", L, L, L),
-        fmt::format("fluid.viscosity={}", nu), fmt::format("fluid.body_force=[{},0,0]", g),
-        std::string("pressure.tolerance=1e-9"), std::string("momentum.tolerance=1e-9")})
-    p.applyOverride(o);
-  for (const char* f : {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"})
-    p.applyOverride(fmt::format("boundary.{}.type=periodic", f));
-  FluidSolver solver(fluidCaseFromParameters(p));
+  FluidSolver solver(periodicBox(n, L, nu, g));
   ImmersedBoundary ib(solver.mac(), 1.0);
   std::vector<ImmersedBody> bodies(2);
   const double offset = R + 0.1 * h;  // centre to the symmetry plane
@@ -161,16 +158,7 @@ GalileanResult runGalilean(double cellsPerDiameter, double boxInDiameters, doubl
   const double D = 1, R = 0.5, nu = 1;
   const int n = static_cast<int>(std::lround(boxInDiameters * cellsPerDiameter));
   const double h = D / cellsPerDiameter, L = n * h;
-  ParameterSet p = makeParameterSet();
-  for (const std::string& o :
-       {fmt::format("domain.cells=[{},{},{}]", n, n, n),
-        fmt::format("domain.size=[{:.17g},{:.17g},{:.17g}]", L, L, L),
-        fmt::format("fluid.viscosity={}", nu), fmt::format("fluid.body_force=[{},0,0]", g),
-        std::string("pressure.tolerance=1e-9"), std::string("momentum.tolerance=1e-9")})
-    p.applyOverride(o);
-  for (const char* f : {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"})
-    p.applyOverride(fmt::format("boundary.{}.type=periodic", f));
-  FluidSolver solver(fluidCaseFromParameters(p));
+  FluidSolver solver(periodicBox(n, L, nu, g));
   ImmersedBoundary ib(solver.mac(), 1.0);
   std::vector<ImmersedBody> bodies(1);
   bodies[0].levelSet = buildLevelSet(SphereShape{R}, couplingResolution(cellsPerDiameter));
