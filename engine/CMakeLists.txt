@@ -1,9 +1,12 @@
 # hfdib_engine: case parameters, block topology over OpenVDB, I/O, logging. Knows no physics.
+# Boost.Math (Student t quantile in SteadyStatistics.cc), header-only (Debian libboost-dev).
+find_package(Boost CONFIG REQUIRED COMPONENTS headers)
 add_library(hfdib_engine
   Parameters.cc
   Topology.cc
   Log.cc
   RunControl.cc
+  SteadyStatistics.cc
   Output.cc
   VdbOutput.cc
   XdmfOutput.cc
@@ -11,5 +14,5 @@ add_library(hfdib_engine
 target_include_directories(hfdib_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 target_link_libraries(hfdib_engine
   PUBLIC TBB::tbb fmt::fmt spdlog::spdlog
-  PRIVATE OpenVDB::openvdb tomlplusplus::tomlplusplus hdf5::hdf5)
+  PRIVATE OpenVDB::openvdb tomlplusplus::tomlplusplus hdf5::hdf5 Boost::headers)
 configure_file(Version.h.in ${PROJECT_BINARY_DIR}/engine/Version.h @ONLY)

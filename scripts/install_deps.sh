@@ -10,7 +10,7 @@ PKGS=(
   libcli11-dev libtomlplusplus-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtiff-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenvdb-tools  # vdb_render, for the app test app_scene_vdb_render
-  python3
+  python3 python3-numpy  # numpy: tests/scripts (rheology models)
 )
 missing=()
 for p in "${PKGS[@]}"; do

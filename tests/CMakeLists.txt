@@ -35,3 +35,8 @@ add_subdirectory(geometry)
 add_subdirectory(solvers)
 add_subdirectory(app)
 add_subdirectory(validation)
+
+# Python helpers of the scripts/ folder (the rheology correlations against the reference tables).
+add_test(NAME scripts_rheology_models
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_rheology_models.py)
+set_tests_properties(scripts_rheology_models PROPERTIES LABELS unit TIMEOUT 60)
