@@ -9,11 +9,12 @@ add_library(hfdib_solvers
   RunLoop.cc
   RunOutput.cc
   CoupledRun.cc
+  rheology/Rheometer.cc
   Simulation.cc
 )
 target_include_directories(hfdib_solvers PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(hfdib_solvers PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(hfdib_solvers
   PUBLIC hfdib_engine hfdib_geometry hfdib_dem
-  PRIVATE Eigen3::Eigen ${CHOLMOD_LIBRARY})
+  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY})
 add_subdirectory(dem)

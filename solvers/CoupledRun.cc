@@ -30,6 +30,11 @@ void declareCoupledParameters(ParameterSet& p) {
                 "in one fluid step, in fluid cells: (v + omega r) dt + a dt^2 / 2 with v, omega "
                 "its speeds, r its bounding radius and a the buoyancy-reduced gravity (1 - rho_f "
                 "/ rho_p) g; applied besides time.cfl and time.dt_max.");
+  p.declareReal("coupling.virtual_mass", coupling::CoupledSystem::kDefaultVirtualMass, 0.0, 20.0, "-",
+                "Coupled runs: the virtual-mass coefficient C of the body update (Schwarz, Kempe "
+                "& Froehlich 2015): C rho_f V (a* - dU/dt) is added to each free body's equation, "
+                "a* its acceleration over the previous step, which stabilises bodies near or "
+                "below the fluid's density; 0 switches it off (docs/METHOD.md).");
   p.declareReal("coupling.relaxation_fraction", 0.25, 0.01, 2.0, "-",
                 "Coupled runs, automatic step: at most this fraction of the shortest rotational "
                 "relaxation time (rho_p / rho_f) r^2 / (15 nu) of a free body (r: its "
@@ -156,7 +161,8 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options) {
                                          couplingShapes(r.fc.voxelSize));
   checkGeometry(p, r);
   r.fluid = std::make_unique<FluidSolver>(r.fc);
-  r.coupled = std::make_unique<coupling::CoupledSystem>(*r.fluid, r.dem->system(), r.fc.density);
+  r.coupled = std::make_unique<coupling::CoupledSystem>(*r.fluid, r.dem->system(), r.fc.density,
+                                                        p.getReal("coupling.virtual_mass"));
   r.maxAcceleration = reducedGravity(r.dem->system(), r.fc.density);
   return r;
 }
@@ -312,7 +318,7 @@ int stepChecked(CoupledRun& r, double dt, const std::string& lastGood) {
   return subSteps;
 }
 
-RunSummary runLoop(CoupledRun& r, const RunOptions& options) {
+RunSummary runLoop(CoupledRun& r, const RunOptions& options, const CoupledRunHooks& hooks) {
   const std::string& dir = options.outputDir;
   FluidSolver& fluid = *r.fluid;
   const dem::DemSystem& dem = r.dem->system();
@@ -342,6 +348,7 @@ RunSummary runLoop(CoupledRun& r, const RunOptions& options) {
     const double cfl = fluid.cflNumber(dt, maxVel);
     const int sub = stepChecked(r, dt, lastGood);
     subSteps += sub;
+    if (hooks.step) hooks.step(fluid, *r.coupled, dt);
     maxVel = fluid.maxVelocity();
     const double U = detail::referenceSpeed(r.fc, maxVel);
     const StepStats& st = fluid.lastStep();
@@ -361,6 +368,7 @@ RunSummary runLoop(CoupledRun& r, const RunOptions& options) {
   }
   if (!rowWritten) bodies.append(fluid.time(), dem, r.coupled->hydroLoads());
   if (!snapped) snapshot();  // the final state
+  if (hooks.finish) hooks.finish(dir);
   RunSummary summary;
   summary.steps = fluid.stepCount();
   summary.time = fluid.time();
@@ -376,12 +384,14 @@ RunSummary runLoop(CoupledRun& r, const RunOptions& options) {
 
 }  // namespace
 
-RunSummary runCoupledCase(const ParameterSet& params, const RunOptions& options) {
+RunSummary runCoupledCase(const ParameterSet& params, const RunOptions& options,
+                          const CoupledRunHooks& hooks) {
   if (!options.restartPath.empty())
     throw InputError("--restart: coupled cases (case.solver = \"coupled\") have no checkpoints "
                      "yet");
   logger().info("HFDIB-VDB {} | case {}", HFDIB_VERSION, options.caseSource);
   CoupledRun r = buildCoupledRun(params, options);
+  if (hooks.start) hooks.start(*r.fluid, r.dem->system());
   logSetup(params, r);
   const double dt0 = coupledTimeStep(r, r.fluid->maxVelocity());
   checkStabilityUpFront(params, r, dt0);
@@ -396,7 +406,7 @@ RunSummary runCoupledCase(const ParameterSet& params, const RunOptions& options)
     return summary;
   }
   detail::prepareRunFolder(params, options);
-  return runLoop(r, options);
+  return runLoop(r, options, hooks);
 }
 
 }  // namespace hfdib

@@ -6,10 +6,33 @@
 // (coupling::couplingResolution: voxel h/2, band 2 h); the time step is the fluid's (time.*),
 // or automatic with the coupling.* limits. Outputs: series.csv, bodies.csv, body_names.csv and
 // fields_NNNNN.vdb/.xmf with the solid fraction `solid`.
+#include <functional>
+#include <string>
+
 #include "engine/Parameters.h"
 #include "solvers/Simulation.h"
 
 namespace hfdib {
+
+class FluidSolver;
+namespace coupling {
+class CoupledSystem;
+}
+namespace dem {
+class DemSystem;
+}
+
+/// What a driver built on the coupled run (the rheometer, solvers/rheology/) adds to it; every
+/// hook is optional.
+struct CoupledRunHooks {
+  /// After the case is built and checked, before the first output: initial fields and body
+  /// velocities.
+  std::function<void(FluidSolver&, dem::DemSystem&)> start;
+  /// After every fluid step (dt: the step just taken).
+  std::function<void(const FluidSolver&, const coupling::CoupledSystem&, double dt)> step;
+  /// After the last step, with the output folder (summary outputs, written atomically).
+  std::function<void(const std::string& outputDir)> finish;
+};
 
 /// Declares the coupling.* keys.
 void declareCoupledParameters(ParameterSet& params);
@@ -17,6 +40,7 @@ void declareCoupledParameters(ParameterSet& params);
 /// Runs a coupled case. Throws InputError (bad case: also a body lighter than the fluid, a fixed
 /// step above the coupling's stability limit, a body outside the fluid box), SimulationError
 /// (NaN, solver failure, a body leaving the fluid box), IoError.
-RunSummary runCoupledCase(const ParameterSet& params, const RunOptions& options);
+RunSummary runCoupledCase(const ParameterSet& params, const RunOptions& options,
+                          const CoupledRunHooks& hooks = {});
 
 }  // namespace hfdib

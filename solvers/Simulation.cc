@@ -14,6 +14,7 @@
 #include "engine/RunControl.h"
 #include "engine/Version.h"
 #include "solvers/CoupledRun.h"
+#include "solvers/rheology/Rheometer.h"
 #include "solvers/RunLoop.h"
 #include "solvers/RunOutput.h"
 #include "solvers/dem/DemCase.h"
@@ -28,16 +29,19 @@ using detail::SnapshotWriter;
 
 ParameterSet makeParameterSet() {
   ParameterSet p;
-  p.declareChoice("case.solver", "fluid", {"fluid", "dem", "coupled"},
+  p.declareChoice("case.solver", "fluid", {"fluid", "dem", "coupled", "rheology"},
                   "What runs: 'fluid' (Navier-Stokes on the grid), 'dem' (dry granular DEM: "
                   "bodies, walls and gravity only; no fluid grid is built and the domain, fluid, "
                   "boundary, pressure, momentum and initial keys are ignored) or 'coupled' (the "
                   "fluid and the DEM bodies through the HFDIB immersed boundary: both sets of "
-                  "keys; docs/METHOD.md, 'Immersed bodies').");
+                  "keys; docs/METHOD.md, 'Immersed bodies') or 'rheology' (the virtual Couette "
+                  "rheometer: a coupled case whose plates, periodic sides and bodies come from "
+                  "the rheometer.* keys; docs/RHEOLOGY.md).");
   declareFluidParameters(p);
   declareRunParameters(p);
   dem::declareDemParameters(p);
   declareCoupledParameters(p);
+  rheology::declareRheometerParameters(p);
   return p;
 }
 
@@ -123,6 +127,8 @@ RunSummary runDemCase(const ParameterSet& params, const RunOptions& options) {
 RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
   if (params.getString("case.solver") == "dem") return runDemCase(params, options);
   if (params.getString("case.solver") == "coupled") return runCoupledCase(params, options);
+  if (params.getString("case.solver") == "rheology")
+    return rheology::runRheometerCase(params, options);
   const FluidCase fc = fluidCaseFromParameters(params);
   const TimeControl tc = timeControlFromParameters(params);
   const OutputControl oc = outputControlFromParameters(params);

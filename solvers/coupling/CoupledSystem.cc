@@ -11,8 +11,10 @@
 
 namespace hfdib::coupling {
 
-CoupledSystem::CoupledSystem(FluidSolver& fluid, dem::DemSystem& dem, double fluidDensity)
-    : fluid_(fluid), dem_(dem), density_(fluidDensity), ib_(fluid.mac(), fluidDensity) {
+CoupledSystem::CoupledSystem(FluidSolver& fluid, dem::DemSystem& dem, double fluidDensity,
+                             double virtualMass)
+    : fluid_(fluid), dem_(dem), density_(fluidDensity), virtualMass_(virtualMass),
+      ib_(fluid.mac(), fluidDensity) {
   fluid_.setSource([this](FaceField& rhs, double dt) { ib_.addSource(rhs, dt); });
   fluid_.setForcing([this](FaceField& u, double dt) { ib_.applyForcing(u, dt, bodies_); });
 }
@@ -91,18 +93,45 @@ int CoupledSystem::step(double dt) {
         dt * std::max({v[0], v[1], v[2]}) / fluid_.topology().voxelSize(), bodyCourant(dt),
         dt / minRelaxationTime()));
   }
-  const auto& loads = ib_.loads();
-  const Vec3 g = dem_.gravity();
-  std::vector<Vec3> force(loads.size()), torque(loads.size());
-  for (size_t i = 0; i < loads.size(); ++i) {
-    const double volume = dem_.shapes()[dem_.bodies()[i].shape].volume;
-    force[i] = loads[i].force - density_ * volume * g;
-    torque[i] = loads[i].torque;
-  }
+  std::vector<Vec3> force, torque;
+  demLoads(dt, force, torque);
   const auto t1 = Clock::now();
   const int sub = dem_.advance(dt, &force, &torque);
   timings_.demSeconds += std::chrono::duration<double>(Clock::now() - t1).count();
   return sub;
+}
+
+void CoupledSystem::demLoads(double dt, std::vector<Vec3>& force, std::vector<Vec3>& torque) {
+  const auto& loads = ib_.loads();
+  const auto& bodies = dem_.bodies();
+  const Vec3 g = dem_.gravity();
+  force.resize(loads.size());
+  torque.resize(loads.size());
+  const bool havePrevious = previousVelocity_.size() == bodies.size() && previousDt_ > 0;
+  for (size_t i = 0; i < loads.size(); ++i) {
+    const dem::RigidBody& b = bodies[i];
+    const double volume = dem_.shapes()[b.shape].volume;
+    force[i] = loads[i].force - density_ * volume * g;
+    torque[i] = loads[i].torque;
+    if (!(virtualMass_ > 0) || !b.movesFreely() || !havePrevious) continue;
+    // (m + C rho_f V) dU/dt = F + m g + C rho_f V a*: the DEM adds m g and divides by m.
+    const double mv = virtualMass_ * density_ * volume, m = b.mass;
+    const Vec3 a = (b.state.velocity - previousVelocity_[i]) / previousDt_;
+    force[i] = m / (m + mv) * (force[i] + mv * (a - g));
+    // Rotation: the fluid inertia of the shape is k I, k = rho_f / rho_p.
+    const double k = virtualMass_ * density_ * volume / m;
+    const Vec3 alpha = (b.angularVelocity() - previousOmega_[i]) / previousDt_;
+    const dem::Mat3 R = b.rotation();
+    const Vec3 inertiaAlpha = R * b.principalInertia.cwiseProduct(R.transpose() * alpha);
+    torque[i] = (torque[i] + k * inertiaAlpha) / (1 + k);
+  }
+  previousVelocity_.resize(bodies.size());
+  previousOmega_.resize(bodies.size());
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    previousVelocity_[i] = bodies[i].state.velocity;
+    previousOmega_[i] = bodies[i].angularVelocity();
+  }
+  previousDt_ = dt;
 }
 
 double CoupledSystem::bodyCourant(double dt) const {

@@ -8,6 +8,16 @@
 //      hydrodynamic force and torque (momentum exchange with the internal-fluid term);
 //   3. the DEM advances by dt in sub-steps (contact time scale), the hydrodynamic load and the
 //      buoyancy -rho_f V g held constant over them; the DEM adds the weight m g itself.
+// Virtual mass (Schwarz, Kempe & Froehlich 2015, J. Comput. Phys. 281:591): the explicit load
+// makes a body whose density is near or below the fluid's unstable (the internal-fluid term
+// nearly cancels its inertia). With C = virtualMass, C rho_f V (a* - dU/dt) is added to the
+// body's equation, a* = the acceleration over the previous fluid step, so that
+//   (m + C rho_f V) dU/dt = F + m g + C rho_f V a*,
+// and likewise for the rotation with the fluid inertia (rho_f / rho_p) I of the body's shape.
+// The added terms cancel to O(dt) (a* = dU/dt at a steady or slowly changing motion); contacts
+// act on the body's own mass.
+// Measured (docs/VALIDATION.md): without it a neutrally buoyant sphere in shear blows up after
+// about 600 steps at dt = tau / 4.
 // Gravity is not a body force of the fluid: the fluid pressure is the dynamic pressure
 // p - rho_f g . x, and the hydrostatic part reaches the bodies as the buoyancy term of step 3
 // (so it is not counted twice). The fluid case must therefore have no body force along g.
@@ -28,7 +38,10 @@ struct CoupledTimings {
 class CoupledSystem {
  public:
   /// fluidDensity: kg/m^3 (the fluid solver's pressure is kinematic).
-  CoupledSystem(FluidSolver& fluid, dem::DemSystem& dem, double fluidDensity);
+  /// virtualMass: the coefficient C above (0: the plain explicit coupling).
+  CoupledSystem(FluidSolver& fluid, dem::DemSystem& dem, double fluidDensity,
+                double virtualMass = kDefaultVirtualMass);
+  static constexpr double kDefaultVirtualMass = 8.0;
 
   /// One coupled step; returns the number of DEM sub-steps. Fails loudly where the explicit
   /// coupling is measured to be unstable: InputError for a free body lighter than the fluid
@@ -54,13 +67,20 @@ class CoupledSystem {
 
  private:
   void syncBodies();
+  /// The loads handed to the DEM for this step: hydrodynamic load and buoyancy, with the
+  /// virtual-mass terms (see the file comment).
+  void demLoads(double dt, std::vector<Vec3>& force, std::vector<Vec3>& torque);
   /// The relaxation time of body i (1e300 where nu = 0).
   double relaxationTime(size_t i) const;
 
   FluidSolver& fluid_;
   dem::DemSystem& dem_;
   double density_;
+  double virtualMass_;
   ImmersedBoundary ib_;
+  /// Body velocities at the start of the previous step and the step's length (for a*).
+  std::vector<Vec3> previousVelocity_, previousOmega_;
+  double previousDt_ = 0;
   std::vector<ImmersedBody> bodies_;
   CoupledTimings timings_;
 };

@@ -5,7 +5,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 #include <memory>
 
@@ -17,10 +19,11 @@ namespace {
 
 /// Per-task sums of the forcing: momentum given to the fluid and the fluid momentum inside the
 /// body afterwards, linear and angular (about the body centre), per unit density and h^3.
+/// v[12..14]: the first moment r_k du of component a's correction.
 struct ForcingSums {
-  std::array<double, 12> v{};
+  std::array<double, 15> v{};
   ForcingSums& operator+=(const ForcingSums& o) {
-    for (int k = 0; k < 12; ++k) v[k] += o.v[k];
+    for (int k = 0; k < 15; ++k) v[k] += o.v[k];
     return *this;
   }
 };
@@ -153,6 +156,43 @@ void ImmersedBoundary::project(const std::vector<ImmersedBody>& bodies) {
   covers_.resize(bodies.size());
   // Bodies in parallel (each cover is itself built in parallel slabs, in a fixed order).
   tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) { covers_[b] = coverBody(bodies[b]); });
+  if (bodies.size() > 1) assignSharedFaces();
+}
+
+void ImmersedBoundary::assignSharedFaces() {
+  // A face covered by several bodies belongs to the one whose surface it is deepest inside
+  // (smallest phi; the lower index on a tie): forcing it towards two targets made two nearly
+  // touching free spheres (gap 0.6 h) unstable (docs/VALIDATION.md, rheometer).
+  for (int a = 0; a < 3; ++a) {
+    const size_t n = mac_.kind(a).size();
+    if (ownerPhi_[a].size() != n) {
+      ownerPhi_[a].assign(n, std::numeric_limits<float>::infinity());
+      owner_[a].assign(n, -1);
+    }
+    bool shared = false;
+    for (size_t b = 0; b < covers_.size(); ++b)
+      for (const CoveredFace& f : covers_[b].faces[a]) {
+        shared = shared || owner_[a][f.face] >= 0;
+        if (f.phi < ownerPhi_[a][f.face]) {
+          ownerPhi_[a][f.face] = f.phi;
+          owner_[a][f.face] = static_cast<int>(b);
+        }
+      }
+    if (shared)
+      tbb::parallel_for(size_t(0), covers_.size(), [&](size_t b) {
+        auto& faces = covers_[b].faces[a];
+        faces.erase(std::remove_if(faces.begin(), faces.end(),
+                                   [&](const CoveredFace& f) {
+                                     return owner_[a][f.face] != static_cast<int>(b);
+                                   }),
+                    faces.end());
+      });
+    for (const BodyCover& c : covers_)  // reset only what was touched (no O(grid) clear)
+      for (const CoveredFace& f : c.faces[a]) {
+        ownerPhi_[a][f.face] = std::numeric_limits<float>::infinity();
+        owner_[a][f.face] = -1;
+      }
+  }
 }
 
 double ImmersedBoundary::sample(const FaceField& u, int a, const Vec3& x) const {
@@ -212,16 +252,20 @@ void ImmersedBoundary::addSource(FaceField& rhs, double dt) {
     if (sourceField_[a].size() != rhs[a].size()) sourceField_[a].assign(rhs[a].size(), 0.0);
   for (size_t b = 0; b < sources_.size(); ++b) {
     Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
     for (int a = 0; a < 3; ++a) {
       const Vec3 ea = Vec3::Unit(a);
       for (const SourceFace& s : sources_[b][a]) {
         rhs[a][s.face] += dt * s.value;
+        const Vec3 r(s.r[0], s.r[1], s.r[2]);
         force += s.value * ea;
-        torque += s.value * Vec3(s.r[0], s.r[1], s.r[2]).cross(ea);
+        torque += s.value * r.cross(ea);
+        moment.col(a) += s.value * r;
       }
     }
     sourceLoads_[b].force = -density_ * h3 * force;
     sourceLoads_[b].torque = -density_ * h3 * torque;
+    sourceLoads_[b].moment = -density_ * h3 * moment;
   }
 }
 
@@ -234,6 +278,7 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
   for (size_t b = 0; b < bodies.size(); ++b) {
     const ImmersedBody& body = bodies[b];
     ForcingSums total;
+    Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
     for (int a = 0; a < 3; ++a) {
       const std::vector<CoveredFace>& faces = covers_[b].faces[a];
       const std::vector<double> target = targets(u, a, body, faces);
@@ -245,7 +290,7 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
         for (const SourceFace& s : sources_[b][a]) sourceField_[a][s.face] = s.value;
       std::vector<SourceFace>& out = next[b][a];
       out.resize(faces.size());
-      total += tbb::parallel_deterministic_reduce(
+      const ForcingSums sums = tbb::parallel_deterministic_reduce(
           tbb::blocked_range<size_t>(0, faces.size(), 1024), ForcingSums{},
           [&](const tbb::blocked_range<size_t>& range, ForcingSums acc) {
             for (size_t f = range.begin(); f != range.end(); ++f) {
@@ -265,15 +310,19 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
                 acc.v[3 + k] += du * arm[k];
                 acc.v[6 + k] += m * ea[k];
                 acc.v[9 + k] += m * arm[k];
+                acc.v[12 + k] += du * r[k];
               }
             }
             return acc;
           },
           [](ForcingSums x, const ForcingSums& y) { return x += y; });
+      total += sums;
+      for (int k = 0; k < 3; ++k) moment(k, a) = sums.v[12 + k];
       if (carried)
         for (const SourceFace& s : sources_[b][a]) sourceField_[a][s.face] = 0;
     }
     HydroLoad& load = loads_[b];
+    load.moment = -density_ * h3 / dt * moment;
     for (int k = 0; k < 3; ++k) {
       load.force[k] = -density_ * h3 * total.v[k] / dt;
       load.torque[k] = -density_ * h3 * total.v[3 + k] / dt;
@@ -283,6 +332,7 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
     if (haveSource) {
       load.force += sourceLoads_[b].force;
       load.torque += sourceLoads_[b].torque;
+      load.moment += sourceLoads_[b].moment;
     }
     if (havePrevious_)
       for (int k = 0; k < 3; ++k) {

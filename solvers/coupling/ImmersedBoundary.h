@@ -18,8 +18,8 @@
 // is moved part-way to a target velocity, u <- u + w (t - u) (ForcingMode below). The forcing
 // density of a face is f = carried + (u_new - u*) / dt, where `carried` is the previous step's
 // w f, added to the viscous right-hand side (addSource), so that at steady state every covered
-// face meets its target. Bodies are forced one after another, so a face covered by two touching
-// bodies ends near the later body's target.
+// face meets its target. A face covered by several bodies is forced by one of them only: the
+// body it lies deepest in (smallest phi).
 // Force on the body (Uhlmann 2005; Kempe & Froehlich 2012, internal-fluid term):
 //   F = -rho sum_faces f_a h^3 e_a + rho d/dt sum_faces lambda u_a h^3 e_a,
 //   T = -rho sum (x - X) x f_a h^3 e_a + rho d/dt sum lambda (x - X) x u_a h^3 e_a.
@@ -89,6 +89,12 @@ struct BodyCover {
 
 struct HydroLoad {
   Vec3 force = Vec3::Zero(), torque = Vec3::Zero();  ///< N, N m
+  /// First moment of the forcing's force distribution on the body, M_ij = sum r_i F_j (N m; r
+  /// from the body centre). Its antisymmetric part is the torque (without the internal-fluid
+  /// term); its symmetric traceless part is the body's stresslet (Batchelor 1970), the body's
+  /// contribution to the suspension stress, sum S / V (solvers/rheology/). The rate of change of
+  /// the inside fluid's first moment is not included (it vanishes on average in steady shear).
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
 };
 
 class ImmersedBoundary {
@@ -116,6 +122,8 @@ class ImmersedBoundary {
 
  private:
   BodyCover coverBody(const ImmersedBody& body) const;
+  /// Gives each face covered by several bodies to one of them (see the .cc).
+  void assignSharedFaces();
 
   /// Target velocities of body b's covered faces of component a (reads u only).
   std::vector<double> targets(const FaceField& u, int a, const ImmersedBody& body,
@@ -127,6 +135,8 @@ class ImmersedBoundary {
   double density_;
   ForcingMode mode_;
   std::vector<BodyCover> covers_;
+  std::array<std::vector<float>, 3> ownerPhi_;  ///< per face: smallest phi so far (assignSharedFaces)
+  std::array<std::vector<int>, 3> owner_;       ///< per face: its body, or -1
   std::vector<HydroLoad> loads_;
   std::vector<std::array<double, 6>> insideMomentum_;  // previous step: linear, angular
   /// Carried-over forcing of each body: face, density w f (m/s^2), arm r; per component.

@@ -149,6 +149,9 @@ void declarePour(ParameterSet& p) {
   r.declareString("shape", "", "Name of a [shape.NAME] table (required).");
   r.declareString("material", "", "Name of a [material.NAME] table (required).");
   r.declareInt("count", 1, 1, 10000000, "-", "Number of bodies to place.");
+  r.declareReal("volume_fraction", 0.0, 0.0, 0.74, "-",
+                "If > 0: place round(volume_fraction x region volume / shape volume) bodies "
+                "instead of `count` (e.g. the rheometer's suspension).");
   r.declareVec3("lo", {0, 0, 0}, -1e9, 1e9, "m", "Low corner of the region holding the bodies.");
   r.declareVec3("hi", {0, 0, 0}, -1e9, 1e9, "m", "High corner of the region.");
   r.declareInt("seed", 1, 0, 4294967295LL, "-", "Seed of the random positions and orientations.");

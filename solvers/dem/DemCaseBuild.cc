@@ -93,7 +93,7 @@ struct DemCase::Builder {
     buildWalls();
     buildBodies();
     for (const auto& name : p.groupInstances("pour")) buildPour(name);
-    if (c.system_->bodies().empty())
+    if (c.system_->bodies().empty() && !c.coupled_)  // a coupled fluid may run without bodies
       throw InputError("the DEM case has no bodies: add [body.NAME] or [pour.NAME] tables");
     checkInitialOverlaps();
     chooseTimeStep();
@@ -275,6 +275,16 @@ struct DemCase::Builder {
     r.count = p.getInt(k + "count");
     r.lo = toVec(p.getVec3(k + "lo"));
     r.hi = toVec(p.getVec3(k + "hi"));
+    if (const double phi = p.getReal(k + "volume_fraction"); phi > 0) {
+      const double region = (r.hi - r.lo).cwiseMax(0.0).prod();
+      r.count = std::llround(phi * region / c.system_->shapes()[r.shape].volume);
+      if (r.count < 1)
+        fail(k + "volume_fraction",
+             fmt::format("[{}]: volume_fraction = {} of the region ({:.4g} m^3) is less than one "
+                         "body of [shape.{}] ({:.4g} m^3)",
+                         r.name, phi, region, p.getString(k + "shape"),
+                         c.system_->shapes()[r.shape].volume));
+    }
     r.seed = static_cast<std::uint64_t>(p.getInt(k + "seed"));
     r.maxSpeed = p.getReal(k + "max_speed");
     r.maxTries = p.getInt(k + "max_tries");
@@ -286,7 +296,7 @@ struct DemCase::Builder {
     try {
       placed = pourBodies(r, radius, existing, walls_, periodicBox());
     } catch (const InputError& e) {
-      fail(k + "count", e.what());
+      fail(k + (p.getReal(k + "volume_fraction") > 0 ? "volume_fraction" : "count"), e.what());
     }
     for (std::size_t i = 0; i < placed.size(); ++i)
       addBody(r.shape, r.material, placed[i].position, placed[i].orientation, BodyKind::Free,

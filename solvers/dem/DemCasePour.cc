@@ -89,7 +89,14 @@ bool touchesWall(const Vec3& c, double r, const std::vector<Wall>& walls,
 std::vector<PourBody> pourBodies(const PourRequest& q, double r,
                                  const std::vector<PlacedSphere>& existing,
                                  const std::vector<Wall>& walls, const PeriodicBox& box) {
-  const Vec3 lo = q.lo + Vec3::Constant(r), hi = q.hi - Vec3::Constant(r);
+  // Along a periodic axis that the region spans, centres may lie anywhere (the images keep the
+  // bodies apart across the seam); elsewhere a body stays inside the region.
+  Vec3 lo = q.lo + Vec3::Constant(r), hi = q.hi - Vec3::Constant(r);
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic[a] && q.lo[a] <= box.lo[a] && q.hi[a] >= box.hi[a]) {
+      lo[a] = box.lo[a];
+      hi[a] = box.hi[a];
+    }
   for (int a = 0; a < 3; ++a)
     if (!(hi[a] >= lo[a]))
       throw InputError(fmt::format(

@@ -161,3 +161,15 @@ set_tests_properties(app_dem_colloid PROPERTIES LABELS app TIMEOUT 120)
 hfdib_app_test(dem_colloid_bad_ionic_strength 2 "key 'dem.colloid.ionic_strength' = -1 is out of range; allowed: \\[1e-07, 10\\] \\(unit mol/L\\)" run ${CASES}/dem_colloid.toml -o @OUT@ --set dem.colloid.ionic_strength=-1)
 hfdib_app_test(dem_colloid_no_parameters 2 "dem_colloid.toml:[0-9]+: dem.colloid.enabled = true but no \\[material.NAME\\] table sets hamaker_constant" run ${CASES}/dem_colloid.toml -o @OUT@ --set material.alumina.hamaker_constant=0 --set material.alumina.zeta_potential=0)
 hfdib_app_test(dem_colloid_bad_hamaker 2 "key 'material.alumina.hamaker_constant' = -[0-9.e-]+ is out of range; allowed: \\[0, 1e-17\\] \\(unit J\\)" run ${CASES}/dem_colloid.toml -o @OUT@ --set material.alumina.hamaker_constant=-1e-20)
+
+# The rheometer (case.solver = "rheology"): a tiny run writes rheology.json; keys the rheometer owns
+# and a missing shape are refused.
+add_test(NAME app_rheology_tiny COMMAND bash -c "set -e; rm -rf ${OUT}/rheology_tiny; \
+  ${HFDIB_BIN} run ${CASES}/rheology_tiny.toml -o ${OUT}/rheology_tiny --threads 1 2>&1 | tee ${OUT}/rheology_tiny.log; \
+  grep -Eq 'rheometer: phi = 0\\.0[45][0-9]* \\(3 bodies\\)' ${OUT}/rheology_tiny.log; \
+  python3 -c \"import json,sys; j=json.load(open(sys.argv[1])); r=j['relative_viscosity']; assert j['bodies'] == 3 and j['steps'] == 10 and 1.0 < r['mean'] < 1.5, j\" ${OUT}/rheology_tiny/rheology.json; \
+  test $(wc -l < ${OUT}/rheology_tiny/rheology.csv) -eq 11")
+set_tests_properties(app_rheology_tiny PROPERTIES LABELS app TIMEOUT 120)
+hfdib_app_test(rheology_owned_key 2 "key 'boundary.z_max.velocity' is set by the rheometer" run ${CASES}/rheology_tiny.toml -o @OUT@ --set boundary.z_max.velocity=[1,0,0])
+hfdib_app_test(rheology_no_shape 2 "key 'rheometer.shape' = \"rod\" names no \\[shape.NAME\\] table \\(the case has: ball\\)" run ${CASES}/rheology_tiny.toml -o @OUT@ --set rheometer.shape=rod)
+hfdib_app_test(rheology_too_dense 2 "pour.rheometer.*only [0-9]+ of [0-9]+ bodies fitted" run ${CASES}/rheology_tiny.toml -o @OUT@ --set rheometer.volume_fraction=0.5 --set rheometer.max_tries=200)

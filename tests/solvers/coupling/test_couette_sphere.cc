@@ -54,7 +54,8 @@ SpinResult runSpin(double cellsPerDiameter, double gapInD, double offsetInD, dou
   const double densityRatio = std::getenv("HFDIB_SPIN_RHO") ? std::atof(std::getenv("HFDIB_SPIN_RHO")) : 1.0;
   m.density = densityRatio;  // 1: neutrally buoyant (fluid density 1)
   const int mat = dem.addMaterial(m);
-  const Vec3 x0(0.5 * L, 0.5 * L, 0.5 * L + offsetInD * D);
+  const double xFraction = std::getenv("HFDIB_SPIN_X") ? std::atof(std::getenv("HFDIB_SPIN_X")) : 0.5;
+  const Vec3 x0(xFraction * L, 0.5 * L, 0.5 * L + offsetInD * D);
   dem.addBody(shape, mat, x0, dem::Quat::Identity());
   CoupledSystem coupled(fluid, dem, 1.0);
   // The rotational relaxation time of the sphere is I / (8 pi mu R^3) = R^2 / (15 nu); the
@@ -81,7 +82,8 @@ SpinResult runSpin(double cellsPerDiameter, double gapInD, double offsetInD, dou
 TEST(CouetteSphere, SpinsAtHalfTheShearRate) {
   const double cpd = std::getenv("HFDIB_SPIN_CPD") ? std::atof(std::getenv("HFDIB_SPIN_CPD")) : 8;
   const double gap = std::getenv("HFDIB_SPIN_GAP") ? std::atof(std::getenv("HFDIB_SPIN_GAP")) : 4;
-  const SpinResult r = runSpin(cpd, gap, 0, 2.0);
+  const double end = std::getenv("HFDIB_SPIN_END") ? std::atof(std::getenv("HFDIB_SPIN_END")) : 2.0;
+  const SpinResult r = runSpin(cpd, gap, 0, end);
   fmt::print("sphere in Couette flow, {} cells/D, gap {} D: omega_y / (gamma/2) = {:.5f}, "
              "cross-stream drift {:.2e} D, {} steps, {:.1f} s\n", cpd, gap, r.spinRatio, r.drift,
              r.steps, r.seconds);

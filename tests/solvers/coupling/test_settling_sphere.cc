@@ -62,7 +62,9 @@ SettlingResult settle(const TenCate& c, double cellsPerDiameter) {
   const int mat = dem.addMaterial(m);
   dem.addWall({dem::Wall::Kind::Plane, Vec3::UnitZ(), Vec3::Zero(), {}, {}, mat});
   dem.addBody(shape, mat, Vec3(0.5 * nx * h, 0.5 * nx * h, 0.1275), dem::Quat::Identity());
-  CoupledSystem coupled(fluid, dem, c.rhoF);
+  const double vm = std::getenv("HFDIB_SETTLE_VM") ? std::atof(std::getenv("HFDIB_SETTLE_VM"))
+                                                   : CoupledSystem::kDefaultVirtualMass;
+  CoupledSystem coupled(fluid, dem, c.rhoF, vm);
   // Explicit coupling: dt below a quarter of the rotational relaxation time
   // (rho_p / rho_f) R^2 / (15 nu), and a CFL number of 0.4 at the expected settling speed.
   const double R = 0.5 * D;

@@ -1,0 +1,283 @@
+#include "solvers/rheology/Rheometer.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "engine/Errors.h"
+#include "engine/Log.h"
+#include "engine/Output.h"
+#include "engine/SteadyStatistics.h"
+#include "solvers/CoupledRun.h"
+#include "solvers/coupling/CoupledSystem.h"
+#include "solvers/dem/DemSystem.h"
+#include "solvers/fluid/FluidSolver.h"
+
+namespace hfdib::rheology {
+
+void declareRheometerParameters(ParameterSet& p) {
+  p.declareString("rheometer.shape", "",
+                  "Rheology runs: the [shape.NAME] of the suspended bodies (required).");
+  p.declareString("rheometer.material", "",
+                  "Rheology runs: the [material.NAME] of the bodies and of the plates' DEM walls "
+                  "(required; its density should match fluid.density: neutrally buoyant).");
+  p.declareReal("rheometer.volume_fraction", 0.1, 0.0, 0.6, "-",
+                "Rheology runs: solid volume fraction of the suspension (the bodies placed is "
+                "the nearest whole number; the achieved fraction is reported). 0: the fluid alone.");
+  p.declareReal("rheometer.shear_rate", 1.0, 1e-12, 1e12, "1/s",
+                "Rheology runs: the plates z = 0 and z = H move at -/+ shear_rate H / 2 along x.");
+  p.declareReal("rheometer.strain", 10.0, 1e-3, 1e6, "-",
+                "Rheology runs: total strain shear_rate x time to run (sets time.end).");
+  p.declareInt("rheometer.seed", 1, 0, 4294967295LL, "-",
+               "Rheology runs: seed of the random positions and orientations of the bodies.");
+  p.declareInt("rheometer.max_tries", 100000, 1, 100000000, "-",
+               "Rheology runs: random positions tried per body (random sequential addition of "
+               "bounding spheres) before the fraction is reported as not reachable.");
+}
+
+namespace {
+
+std::string at(const ParameterSet& p, const std::string& key) {
+  const std::string o = p.origin(key);
+  return o.empty() ? "" : o + ": ";
+}
+
+/// The keys and tables the rheometer writes itself may not come from the case.
+void refuseOwnedKeys(const ParameterSet& p) {
+  const char* prefixes[] = {"boundary.", "dem.periodic_", "dem.box_", "dem.gravity", "time.end",
+                            "initial."};
+  for (const ParamSpec& s : p.specs())
+    for (const char* prefix : prefixes)
+      if (s.key.rfind(prefix, 0) == 0 && p.isSet(s.key))
+        throw InputError(at(p, s.key) + fmt::format(
+            "key '{}' is set by the rheometer in a rheology case (case.solver = \"rheology\": "
+            "plates at z_min / z_max, periodic x and y, time.end = rheometer.strain / "
+            "rheometer.shear_rate); remove it", s.key));
+  for (const char* group : {"pour", "body", "wall"})
+    if (!p.groupInstances(group).empty()) {
+      const std::string& name = p.groupInstances(group).front();
+      const std::string o = p.groupOrigin(group, name);
+      throw InputError(fmt::format(
+          "{}[{}.{}]: a rheology case places its bodies and plate walls itself (rheometer.shape, "
+          "rheometer.volume_fraction); remove the [{}.*] tables",
+          o.empty() ? "" : o + ": ", group, name, group));
+    }
+}
+
+void requireTable(const ParameterSet& p, const std::string& key, const std::string& group) {
+  const std::string& name = p.getString(key);
+  const auto& names = p.groupInstances(group);
+  if (name.empty() || std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw InputError(at(p, key) + fmt::format("key '{}' = \"{}\" names no [{}.NAME] table (the "
+                                              "case has: {})",
+                                              key, name, group, known.empty() ? "none" : known));
+  }
+}
+
+}  // namespace
+
+RheometerSetup configureRheometer(ParameterSet& p) {
+  if (p.getString("case.solver") != "rheology")
+    throw InputError("configureRheometer: case.solver is not \"rheology\"");
+  refuseOwnedKeys(p);
+  const double phi = p.getReal("rheometer.volume_fraction");
+  if (phi > 0) {
+    requireTable(p, "rheometer.shape", "shape");
+    requireTable(p, "rheometer.material", "material");
+  }
+  RheometerSetup s;
+  const Vec3d size = p.getVec3("domain.size");
+  s.lengthX = size[0];
+  s.lengthY = size[1];
+  s.gap = size[2];
+  s.shearRate = p.getReal("rheometer.shear_rate");
+  s.plateSpeed = 0.5 * s.shearRate * s.gap;
+  s.density = p.getReal("fluid.density");
+  s.viscosity = p.getReal("fluid.viscosity");
+  s.strain = p.getReal("rheometer.strain");
+  if (!(s.viscosity > 0))
+    throw InputError(at(p, "fluid.viscosity") + "fluid.viscosity = 0: a rheometer needs a viscous "
+                                                "fluid");
+  auto set = [&p](const std::string& key, const std::string& value) {
+    p.applyOverride(key + "=" + value);
+  };
+  for (const char* face : {"x_min", "x_max", "y_min", "y_max"})
+    set(fmt::format("boundary.{}.type", face), "\"periodic\"");
+  set("boundary.z_min.type", "\"wall\"");
+  set("boundary.z_max.type", "\"wall\"");
+  set("boundary.z_min.velocity", fmt::format("[{:.17g}, 0, 0]", -s.plateSpeed));
+  set("boundary.z_max.velocity", fmt::format("[{:.17g}, 0, 0]", s.plateSpeed));
+  set("dem.periodic_x", "true");
+  set("dem.periodic_y", "true");
+  set("dem.box_lo", "[0, 0, 0]");
+  set("dem.box_hi", fmt::format("[{:.17g}, {:.17g}, {:.17g}]", s.lengthX, s.lengthY, s.gap));
+  set("dem.gravity", "[0, 0, 0]");
+  set("time.end", fmt::format("{:.17g}", s.strain / s.shearRate));
+  if (!p.isSet("dem.reference_speed"))  // impacts at about the plates' relative speed
+    set("dem.reference_speed", fmt::format("{:.17g}", 2 * s.plateSpeed));
+  if (phi > 0) {
+    // New tables cannot come from --set overrides: they are read as generated TOML.
+    const std::string& material = p.getString("rheometer.material");
+    const std::string toml = fmt::format(
+        "[wall.rheometer_bottom]\nkind = \"plane\"\nnormal = [0, 0, 1]\npoint = [0, 0, 0]\n"
+        "material = \"{0}\"\n"
+        "[wall.rheometer_top]\nkind = \"plane\"\nnormal = [0, 0, -1]\npoint = [0, 0, {3:.17g}]\n"
+        "material = \"{0}\"\n"
+        "[pour.rheometer]\nshape = \"{1}\"\nmaterial = \"{0}\"\nvolume_fraction = {2:.17g}\n"
+        "lo = [0, 0, 0]\nhi = [{4:.17g}, {5:.17g}, {3:.17g}]\nseed = {6}\nmax_tries = {7}\n",
+        material, p.getString("rheometer.shape"), phi, s.gap, s.lengthX, s.lengthY,
+        p.getInt("rheometer.seed"), p.getInt("rheometer.max_tries"));
+    p.readString(toml, "rheometer (generated from rheometer.*)");
+  }
+  return s;
+}
+
+double wallViscosity(const RheometerSetup& s, double tauBottom, double tauTop) {
+  // The fluid drags the slow bottom plate forwards (+x) and the fast top plate backwards.
+  return 0.5 * (tauBottom - tauTop) / (s.density * s.viscosity * s.shearRate);
+}
+
+double stressletViscosity(const RheometerSetup& s, const std::vector<coupling::HydroLoad>& loads) {
+  double sxz = 0;
+  for (const coupling::HydroLoad& l : loads) sxz += 0.5 * (l.moment(0, 2) + l.moment(2, 0));
+  return 1 + sxz / (s.volume() * s.density * s.viscosity * s.shearRate);
+}
+
+namespace {
+
+/// Shape facts for the report: aspect ratio (long / short axis for prolate bodies, thickness /
+/// diameter for oblate ones, 1 for round ones) from the body-frame extents, and the
+/// volume-equivalent diameter.
+struct ShapeFacts {
+  double aspectRatio = 1, diameter = 0, volume = 0;
+};
+
+ShapeFacts shapeFacts(const dem::ContactShape& shape) {
+  ShapeFacts f;
+  f.volume = shape.volume;
+  f.diameter = std::cbrt(6 * shape.volume / std::numbers::pi);
+  const Aabb b = shape.levelSet.bounds();
+  std::array<double, 3> e{};
+  // The level set's bounds include its narrow band outside the surface on every side.
+  for (int a = 0; a < 3; ++a) e[a] = b.max[a] - b.min[a] - 2 * shape.levelSet.halfWidth();
+  std::sort(e.begin(), e.end());  // e[0] <= e[1] <= e[2]
+  if (!(e[0] > 0)) return f;
+  const double prolate = e[2] / e[1], oblate = e[1] / e[0];
+  if (prolate > 1.05 && prolate >= oblate) f.aspectRatio = e[2] / std::sqrt(e[0] * e[1]);
+  else if (oblate > 1.05) f.aspectRatio = e[0] / std::sqrt(e[1] * e[2]);
+  return f;
+}
+
+nlohmann::json estimateJson(const stats::SteadyEstimate& e, const std::vector<double>& strain) {
+  return {{"mean", e.mean},
+          {"half_width", e.halfWidth},
+          {"steady", e.steady},
+          {"reason", e.reason},
+          {"window_start_strain", e.start < strain.size() ? strain[e.start] : 0.0},
+          {"samples", e.samples},
+          {"batches", e.batches}};
+}
+
+/// The measurement through the run: one row per fluid step, the result at the end.
+class Recorder {
+ public:
+  Recorder(const RheometerSetup& setup, const ParameterSet& p) : setup_(setup), params_(p) {}
+
+  void start(FluidSolver& fluid, dem::DemSystem& dem) {
+    const double gamma = setup_.shearRate, mid = 0.5 * setup_.gap;
+    fluid.setVelocity([&](int a, double, double, double z) {
+      return a == 0 ? gamma * (z - mid) : 0.0;
+    });
+    // Each body starts moving and spinning with the undisturbed shear flow (vorticity gamma
+    // along y, a free sphere spins at half of it).
+    for (dem::RigidBody& b : dem.bodies()) {
+      if (!b.movesFreely()) continue;
+      b.state.velocity = Vec3(gamma * (b.state.position.z() - mid), 0, 0);
+      b.setAngularVelocity(Vec3(0, 0.5 * gamma, 0));
+    }
+    bodies_ = dem.bodies().size();
+    if (!dem.shapes().empty() && bodies_ > 0) facts_ = shapeFacts(dem.shapes()[dem.bodies()[0].shape]);
+    h_ = fluid.topology().voxelSize();
+  }
+
+  void step(const FluidSolver& fluid, const coupling::CoupledSystem& coupled) {
+    const double tb = fluid.wallShearStress(4)[0], tt = fluid.wallShearStress(5)[0];
+    time_.push_back(fluid.time());
+    strain_.push_back(fluid.time() * setup_.shearRate);
+    tauBottom_.push_back(tb);
+    tauTop_.push_back(tt);
+    wall_.push_back(wallViscosity(setup_, tb, tt));
+    stresslet_.push_back(stressletViscosity(setup_, coupled.hydroLoads()));
+  }
+
+  void finish(const std::string& dir, double wallSeconds) const {
+    std::string csv = "time,strain,tau_bottom,tau_top,eta_r_wall,eta_r_stresslet\n";
+    for (size_t i = 0; i < time_.size(); ++i)
+      csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", time_[i],
+                         strain_[i], tauBottom_[i], tauTop_[i], wall_[i], stresslet_[i]);
+    writeFileAtomic(dir + "/rheology.csv", csv);
+    const stats::SteadyEstimate w = stats::steadyMean(wall_), s = stats::steadyMean(stresslet_);
+    const double phi = bodies_ * facts_.volume / setup_.volume();
+    const double a = 0.5 * facts_.diameter;
+    nlohmann::json j = {
+        {"shape", bodies_ > 0 ? params_.getString("rheometer.shape") : std::string("none")},
+        {"aspect_ratio", facts_.aspectRatio},
+        {"bodies", bodies_},
+        {"volume_fraction", phi},
+        {"volume_fraction_target", params_.getReal("rheometer.volume_fraction")},
+        {"cells_per_diameter", facts_.diameter / h_},
+        {"gap_over_diameter", bodies_ > 0 ? setup_.gap / facts_.diameter : 0.0},
+        {"particle_reynolds", setup_.shearRate * a * a / setup_.viscosity},
+        {"shear_rate", setup_.shearRate},
+        {"strain", strain_.empty() ? 0.0 : strain_.back()},
+        {"relative_viscosity", estimateJson(w, strain_)},
+        {"relative_viscosity_stresslet", estimateJson(s, strain_)},
+        {"steps", time_.size()},
+        {"wall_seconds", wallSeconds}};
+    writeFileAtomic(dir + "/rheology.json", j.dump(2) + "\n");
+    logger().info("rheometer: phi = {:.4f} ({} bodies), eta_r (plates) = {:.4f} +- {:.4f}{}, "
+                  "eta_r (stresslets) = {:.4f} +- {:.4f}{}; {}/rheology.json",
+                  phi, bodies_, w.mean, w.halfWidth, w.steady ? "" : " (NOT steady: " + w.reason + ")",
+                  s.mean, s.halfWidth, s.steady ? "" : " (NOT steady: " + s.reason + ")", dir);
+  }
+
+ private:
+  RheometerSetup setup_;
+  const ParameterSet& params_;
+  ShapeFacts facts_;
+  size_t bodies_ = 0;
+  double h_ = 1;
+  std::vector<double> time_, strain_, tauBottom_, tauTop_, wall_, stresslet_;
+};
+
+}  // namespace
+
+RunSummary runRheometerCase(ParameterSet params, const RunOptions& options) {
+  const RheometerSetup setup = configureRheometer(params);
+  logger().info("rheometer: gap {:.4g} m, plates at -/+ {:.4g} m/s (shear rate {:.4g} 1/s), {:.4g} "
+                "strain units; periodic {:.4g} x {:.4g} m",
+                setup.gap, setup.plateSpeed, setup.shearRate, setup.strain, setup.lengthX,
+                setup.lengthY);
+  auto recorder = std::make_shared<Recorder>(setup, params);
+  CoupledRunHooks hooks;
+  hooks.start = [recorder](FluidSolver& f, dem::DemSystem& d) { recorder->start(f, d); };
+  hooks.step = [recorder](const FluidSolver& f, const coupling::CoupledSystem& c, double) {
+    recorder->step(f, c);
+  };
+  double wallSeconds = 0;
+  std::string dir;
+  hooks.finish = [&dir](const std::string& d) { dir = d; };
+  const RunSummary summary = runCoupledCase(params, options, hooks);
+  wallSeconds = summary.wallSeconds;
+  if (!options.dryRun) recorder->finish(dir, wallSeconds);
+  return summary;
+}
+
+}  // namespace hfdib::rheology

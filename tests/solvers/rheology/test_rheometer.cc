@@ -1,0 +1,131 @@
+// Validation of the virtual Couette rheometer (solvers/rheology/, docs/RHEOLOGY.md) through the
+// example case assets/cases/rheology/spheres_dilute.toml:
+//   - the fluid alone has eta_r = 1 (plates' traction of the linear profile, within 0.1 %);
+//   - dilute spheres (phi ~ 0.05, 34 of them, plates 10 D apart) reach Einstein's 1 + 2.5 phi
+//     within 2 % (issue 6) by the particle stresslets, and the plates' traction agrees with them.
+// Env for studies: HFDIB_RHEO_CPD, _STRAIN, _PHI, _WIDTH and _GAP (in D), _SHEAR (1/s), _FRACTION
+// (coupling.relaxation_fraction), _VM (coupling.virtual_mass).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "engine/Errors.h"
+#include "engine/Log.h"
+#include "solvers/rheology/Rheometer.h"
+#include "tests/support/ValidationSummary.h"
+
+namespace hfdib::rheology {
+namespace {
+
+double envOr(const char* name, double fallback) {
+  const char* v = std::getenv(name);
+  return v ? std::atof(v) : fallback;
+}
+
+ParameterSet exampleCase(const std::vector<std::string>& overrides) {
+  ParameterSet p = makeParameterSet();
+  p.readFile(std::string(HFDIB_SOURCE_DIR) + "/assets/cases/rheology/spheres_dilute.toml");
+  p.applyOverride("output.fields_interval=0");
+  p.applyOverride("output.progress_every=100000");
+  for (const std::string& o : overrides) p.applyOverride(o);
+  return p;
+}
+
+nlohmann::json run(const ParameterSet& p, const std::string& name) {
+  RunOptions options;
+  options.caseSource = std::string(HFDIB_SOURCE_DIR) + "/assets/cases/rheology/spheres_dilute.toml";
+  options.outputDir = test::validationDir("rheology/" + name);
+  setVerbosity("quiet");
+  runRheometerCase(p, options);
+  std::ifstream in(options.outputDir + "/rheology.json");
+  return nlohmann::json::parse(in);
+}
+
+TEST(Rheometer, FluidAlone) {
+  const nlohmann::json j = run(exampleCase({"rheometer.volume_fraction=0", "rheometer.strain=2",
+                                            "domain.cells=[8,8,16]",
+                                            "domain.size=[0.001,0.001,0.002]"}),
+                               "fluid_alone");
+  const double eta = j["relative_viscosity"]["mean"];
+  fmt::print("fluid alone: eta_r = {:.6f} (+- {:.2e}) over {} steps\n", eta,
+             double(j["relative_viscosity"]["half_width"]), int(j["steps"]));
+  // 0.1 %: the issue's figure. The linear profile is a steady solution of the discrete
+  // equations, so anything above round-off means a wrong traction, sign or shear rate.
+  const bool ok = std::abs(eta - 1) <= 1e-3;
+  test::recordValidation("rheometer_fluid_alone", "relative_viscosity", eta, 1.0, 1e-3, "-", ok);
+  EXPECT_TRUE(ok);
+  EXPECT_NEAR(double(j["relative_viscosity_stresslet"]["mean"]), 1.0, 1e-12);  // no bodies
+}
+
+TEST(Rheometer, DiluteSpheresEinstein) {
+  // The example case in a box that meets the reference's conditions: plates 10 D apart,
+  // periodic sides 6 D (34 spheres at phi = 0.05), Re_p = gamma a^2 / nu = 0.1, 5 strain units.
+  const double cpd = envOr("HFDIB_RHEO_CPD", 8), strain = envOr("HFDIB_RHEO_STRAIN", 5);
+  std::vector<std::string> o = {fmt::format("rheometer.strain={}", strain),
+                                fmt::format("coupling.relaxation_fraction={}",
+                                            envOr("HFDIB_RHEO_FRACTION", 0.5))};
+  const double width = envOr("HFDIB_RHEO_WIDTH", 6);  // periodic sides, in D
+  const double gap = envOr("HFDIB_RHEO_GAP", 10);     // plate gap, in D
+  o.push_back(fmt::format("rheometer.shear_rate={}", envOr("HFDIB_RHEO_SHEAR", 0.4)));
+  {  // box in diameters: width x width x gap
+    const int n = static_cast<int>(std::lround(width * cpd)), nz = static_cast<int>(std::lround(gap * cpd));
+    o.push_back(fmt::format("domain.cells=[{},{},{}]", n, n, nz));
+    o.push_back(fmt::format("domain.size=[{:.17g},{:.17g},{:.17g}]", n * 1e-3 / cpd, n * 1e-3 / cpd,
+                            nz * 1e-3 / cpd));
+  }
+  if (std::getenv("HFDIB_RHEO_VM")) o.push_back(fmt::format("coupling.virtual_mass={}", envOr("HFDIB_RHEO_VM", 1)));
+  if (std::getenv("HFDIB_RHEO_PHI")) o.push_back(fmt::format("rheometer.volume_fraction={}", envOr("HFDIB_RHEO_PHI", 0.05)));
+  const nlohmann::json j = run(exampleCase(o), fmt::format("dilute_{}cpd", int(cpd)));
+  const double phi = j["volume_fraction"];
+  const double einstein = 1 + 2.5 * phi, batchelor = einstein + 6.2 * phi * phi;
+  double eta[2] = {0, 0};
+  const char* keys[2] = {"relative_viscosity_stresslet", "relative_viscosity"};
+  for (int k = 0; k < 2; ++k) {
+    const nlohmann::json& r = j[keys[k]];
+    eta[k] = r["mean"];
+    fmt::print("dilute spheres, {} cells/D, phi = {:.4f} ({} bodies), gap/D = {:.2f}, Re_p = {:.3g}: "
+               "{} = {:.4f} +- {:.4f} (steady {} from strain {:.2f}); Einstein {:.4f} ({:+.2f} %), "
+               "Batchelor {:.4f} ({:+.2f} %); {} steps, {:.1f} s\n",
+               cpd, phi, int(j["bodies"]), double(j["gap_over_diameter"]),
+               double(j["particle_reynolds"]), keys[k], eta[k], double(r["half_width"]),
+               bool(r["steady"]), double(r["window_start_strain"]), einstein,
+               100 * (eta[k] / einstein - 1), batchelor, 100 * (eta[k] / batchelor - 1),
+               int(j["steps"]), double(j["wall_seconds"]));
+    EXPECT_TRUE(bool(r["steady"])) << r["reason"];
+  }
+  // The suspension viscosity is the bulk stress (stresslets): within 2 % of Einstein, the issue's
+  // figure for phi <= 0.05 (Einstein is the dilute limit; Batchelor's O(phi^2) term is +1.4 % of
+  // it at 0.05).
+  const bool ok = std::abs(eta[0] / einstein - 1) <= 0.02;
+  test::recordValidation(fmt::format("rheometer_dilute_stresslet_{}cpd", int(cpd)),
+                         "relative_viscosity", eta[0], einstein, 0.02 * einstein, "-", ok);
+  EXPECT_TRUE(ok);
+  // The plates see the same stress through the fluid (momentum balance across the gap); they
+  // also carry the contact stresses, which the stresslets leave out, and average more slowly
+  // (wider interval). 1.5 %: 3 times the plates' 95 % half width of the 8-cell run (0.45 %).
+  const bool agree = std::abs(eta[1] / eta[0] - 1) <= 0.015;
+  test::recordValidation(fmt::format("rheometer_dilute_plates_vs_stresslet_{}cpd", int(cpd)),
+                         "ratio", eta[1] / eta[0], 1.0, 0.015, "-", agree);
+  EXPECT_TRUE(agree);
+}
+
+TEST(Rheometer, OwnedKeysAreRefused) {
+  ParameterSet p = exampleCase({"boundary.z_max.velocity=[1,0,0]"});
+  try {
+    configureRheometer(p);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("boundary.z_max.velocity"), std::string::npos) << e.what();
+  }
+  ParameterSet q = exampleCase({"rheometer.shape=\"rod\""});
+  EXPECT_THROW(configureRheometer(q), InputError);
+}
+
+}  // namespace
+}  // namespace hfdib::rheology
