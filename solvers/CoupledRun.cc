@@ -35,11 +35,12 @@ void declareCoupledParameters(ParameterSet& p) {
                 "& Froehlich 2015): C rho_f V (a* - dU/dt) is added to each free body's equation, "
                 "a* its acceleration over the previous step, which stabilises bodies near or "
                 "below the fluid's density; 0 switches it off (docs/METHOD.md).");
-  p.declareReal("coupling.relaxation_fraction", 0.25, 0.01, 2.0, "-",
+  p.declareReal("coupling.relaxation_fraction", 0.25, 0.01, 1.0, "-",
                 "Coupled runs, automatic step: at most this fraction of the shortest rotational "
                 "relaxation time (rho_p / rho_f) r^2 / (15 nu) of a free body (r: its "
-                "volume-equivalent radius). Steps above 2 of it are unstable and refused (a "
-                "fixed time.dt_fixed there is an input error); the validation cases use 0.25.");
+                "volume-equivalent radius). Steps above 1 of it (2 with coupling.virtual_mass = "
+                "0) are unstable and refused (a fixed time.dt_fixed there is an input error); the "
+                "validation cases use 0.25, the rheometer 0.5.");
 }
 
 namespace {

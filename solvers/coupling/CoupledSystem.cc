@@ -57,19 +57,20 @@ void CoupledSystem::checkStability(double dt) const {
     if (!b.movesFreely()) continue;
     const double volume = dem_.shapes()[b.shape].volume;
     const double ratio = b.mass / (density_ * volume);
-    if (ratio < kMinDensityRatio)
+    if (ratio < minDensityRatio())
       throw InputError(fmt::format(
-          "body {}: density ratio rho_p / rho_f = {:.4g} is below {}: the explicit HFDIB coupling "
-          "is unstable there (measured: 0.5, 0.75 and 0.9 blow up at every step tried, 1.0 is "
-          "stable; docs/VALIDATION.md)", i, ratio, kMinDensityRatio));
+          "body {}: density ratio rho_p / rho_f = {:.4g} is below {}: the HFDIB coupling has not been "
+          "measured stable there (with the virtual mass, coupling.virtual_mass, rising spheres "
+          "at 0.5 to 0.01 and spheres in shear at 0.5 and 0.2 are stable; docs/VALIDATION.md)", i, ratio, minDensityRatio()));
     if (nu <= 0) continue;
     const double tau = relaxationTime(i);
-    if (dt > kMaxStepOverRelaxation * tau)
+    if (dt > maxStepOverRelaxation() * tau)
       throw SimulationError(fmt::format(
           "fluid step dt = {:.4g} s exceeds {} x the rotational relaxation time (rho_p/rho_f) r^2 / "
-          "(15 nu) = {:.4g} s of body {}: the explicit coupling is unstable there (measured at "
-          "density ratio 1: 4 x blows up, 2 x is 1 % off); lower the time step",
-          dt, kMaxStepOverRelaxation, tau, i));
+          "(15 nu) = {:.4g} s of body {}: the coupling is unstable there (measured at density "
+          "ratio 1 with the virtual mass: 1.5 x is 29 % off, 2 x blows up; 1 x is within 0.1 %); "
+          "lower the time step",
+          dt, maxStepOverRelaxation(), tau, i));
   }
 }
 

@@ -43,13 +43,15 @@ class CoupledSystem {
                 double virtualMass = kDefaultVirtualMass);
   static constexpr double kDefaultVirtualMass = 8.0;
 
-  /// One coupled step; returns the number of DEM sub-steps. Fails loudly where the explicit
-  /// coupling is measured to be unstable: InputError for a free body lighter than the fluid
-  /// (rho_p / rho_f < kMinDensityRatio), SimulationError for dt above kMaxStepOverRelaxation
-  /// times a body's rotational relaxation time (rho_p / rho_f) r^2 / (15 nu).
+  /// One coupled step; returns the number of DEM sub-steps. Fails loudly where the coupling is
+  /// measured to be unstable: InputError for a free body with rho_p / rho_f below
+  /// minDensityRatio(), SimulationError for dt above maxStepOverRelaxation() times a body's
+  /// rotational relaxation time (rho_p / rho_f) r^2 / (15 nu).
   int step(double dt);
-  static constexpr double kMinDensityRatio = 1.0;
-  static constexpr double kMaxStepOverRelaxation = 2.0;
+  /// Measured limits (docs/VALIDATION.md): with the virtual mass, rho_p / rho_f >= 0.01 and
+  /// dt <= 1 tau; without it (C = 0), rho_p / rho_f >= 1 and dt <= 2 tau.
+  double minDensityRatio() const { return virtualMass_ > 0 ? 0.01 : 1.0; }
+  double maxStepOverRelaxation() const { return virtualMass_ > 0 ? 1.0 : 2.0; }
 
   const std::vector<HydroLoad>& hydroLoads() const { return ib_.loads(); }
   const ImmersedBoundary& immersedBoundary() const { return ib_; }
@@ -62,7 +64,7 @@ class CoupledSystem {
   void checkStability(double dt) const;
   /// Shortest rotational relaxation time (rho_p / rho_f) r^2 / (15 nu) over the free bodies, s
   /// (r: the volume-equivalent radius); 1e300 without free bodies or viscosity. step(dt) refuses
-  /// dt > kMaxStepOverRelaxation times this.
+  /// dt > maxStepOverRelaxation() times this.
   double minRelaxationTime() const;
 
  private:

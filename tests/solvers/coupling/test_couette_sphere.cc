@@ -96,11 +96,26 @@ TEST(CouetteSphere, SpinsAtHalfTheShearRate) {
   EXPECT_LE(r.drift, 1e-3);
 }
 
-// Stability limits of the explicit coupling (measured with this case, docs/VALIDATION.md): a body
-// lighter than the fluid, and a step above 2 rotational relaxation times, stop with a message
-// instead of blowing up.
-TEST(CouetteSphere, LightBodyIsRefused) {
+// A light sphere (rho_p / rho_f = 0.5; unstable before the virtual mass) spins at half the shear
+// rate too. Tolerance as above.
+TEST(CouetteSphere, LightSphereSpins) {
   setenv("HFDIB_SPIN_RHO", "0.5", 1);
+  const SpinResult r = runSpin(8, 4, 0, 1.0);
+  unsetenv("HFDIB_SPIN_RHO");
+  fmt::print("light sphere (rho_p / rho_f = 0.5) in Couette flow: omega_y / (gamma/2) = {:.5f}, "
+             "drift {:.2e} D, {} steps\n", r.spinRatio, r.drift, r.steps);
+  const bool ok = std::abs(r.spinRatio - 1) <= 0.02;
+  test::recordValidation("ib_couette_light_sphere_8cpd", "spin_over_half_shear", r.spinRatio, 1.0,
+                         0.02, "-", ok);
+  EXPECT_TRUE(ok);
+  EXPECT_LE(r.drift, 1e-3);
+}
+
+// Stability limits of the coupling (measured with this case and a rising sphere,
+// docs/VALIDATION.md): a body below 0.01 of the fluid's density, and a step above 1 rotational
+// relaxation time, stop with a message instead of blowing up.
+TEST(CouetteSphere, LightBodyIsRefused) {
+  setenv("HFDIB_SPIN_RHO", "0.005", 1);
   EXPECT_THROW(runSpin(8, 4, 0, 0.1), InputError);
   unsetenv("HFDIB_SPIN_RHO");
 }
