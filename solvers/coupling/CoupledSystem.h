@@ -11,7 +11,8 @@
 // Virtual mass (Schwarz, Kempe & Froehlich 2015, J. Comput. Phys. 281:591): the explicit load
 // makes a body whose density is near or below the fluid's unstable (the internal-fluid term
 // nearly cancels its inertia). With C = virtualMass, C rho_f V (a* - dU/dt) is added to the
-// body's equation, a* = the acceleration over the previous fluid step, so that
+// body's equation, a* = the acceleration the previous step's load gave (contacts left out), so
+// that
 //   (m + C rho_f V) dU/dt = F + m g + C rho_f V a*,
 // and likewise for the rotation with the fluid inertia (rho_f / rho_p) I of the body's shape.
 // The added terms cancel to O(dt) (a* = dU/dt at a steady or slowly changing motion); contacts
@@ -80,9 +81,8 @@ class CoupledSystem {
   double density_;
   double virtualMass_;
   ImmersedBoundary ib_;
-  /// Body velocities at the start of the previous step and the step's length (for a*).
-  std::vector<Vec3> previousVelocity_, previousOmega_;
-  double previousDt_ = 0;
+  /// a* and alpha* of each body: the accelerations its last load gave (world frame).
+  std::vector<Vec3> acceleration_, angularAcceleration_;
   std::vector<ImmersedBody> bodies_;
   CoupledTimings timings_;
 };

@@ -141,6 +141,7 @@ void DemSystem::sumResults(const std::vector<WorkItem>& items,
                            const std::vector<std::vector<RegionResult>>& results) {
   std::fill(force_.begin(), force_.end(), Vec3::Zero());
   std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
+  std::fill(contactMoment_.begin(), contactMoment_.end(), Mat3::Zero());
   impl_->history.clear();
   elastic_ = 0;
   for (std::size_t k = 0; k < items.size(); ++k) {
@@ -149,10 +150,12 @@ void DemSystem::sumResults(const std::vector<WorkItem>& items,
     for (const RegionResult& r : results[k]) {
       force_[item.a] -= r.forceOnB;
       torque_[item.a] -= (r.point - xa).cross(r.forceOnB) + r.torqueOnB;
+      contactMoment_[item.a] -= (r.point - xa) * r.forceOnB.transpose();
       if (item.b >= 0) {
         const Vec3 xb = bodies_[item.b].state.position + item.shift;
         force_[item.b] += r.forceOnB;
         torque_[item.b] += (r.point - xb).cross(r.forceOnB) + r.torqueOnB;
+        contactMoment_[item.b] += (r.point - xb) * r.forceOnB.transpose();
       }
       if (r.overlap > 0) {
         ++stats_.contacts;

@@ -57,6 +57,7 @@ int DemSystem::addBody(int shape, int material, const Vec3& position, const Quat
   bodies_.push_back(b);
   force_.emplace_back(Vec3::Zero());
   torque_.emplace_back(Vec3::Zero());
+  contactMoment_.emplace_back(Mat3::Zero());
   finalized_ = false;
   return static_cast<int>(bodies_.size()) - 1;
 }

@@ -95,6 +95,10 @@ class DemSystem {
   /// Contact (and colloidal) force and torque on each body from the last evaluation.
   const std::vector<Vec3>& contactForces() const { return force_; }
   const std::vector<Vec3>& contactTorques() const { return torque_; }
+  /// First moment of the contact forces on each body from the last evaluation,
+  /// sum (x_c - X) F_c^T (N m; colloidal forces not included): the contact part of the body's
+  /// stresslet (its symmetric part), for the suspension stress of the rheometer.
+  const std::vector<Mat3>& contactMoments() const { return contactMoment_; }
 
   double kineticEnergy() const;
   /// -sum m g . x over free bodies.
@@ -128,6 +132,7 @@ class DemSystem {
   std::vector<RigidBody> bodies_;
   std::vector<Wall> walls_;
   std::vector<Vec3> force_, torque_, extForce_, extTorque_;
+  std::vector<Mat3> contactMoment_;
   StepStatistics stats_;
   double time_ = 0, elastic_ = 0;
   bool finalized_ = false;
