@@ -10,6 +10,7 @@ add_library(hfdib_solvers
   RunOutput.cc
   CoupledRun.cc
   rheology/Rheometer.cc
+  rheology/Seeding.cc
   Simulation.cc
 )
 target_include_directories(hfdib_solvers PUBLIC ${PROJECT_SOURCE_DIR})

@@ -149,7 +149,8 @@ double reducedGravity(const dem::DemSystem& dem, double rhoF) {
   return a;
 }
 
-CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options) {
+CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
+                           const CoupledRunHooks& hooks) {
   CoupledRun r;
   r.fc = fluidCaseFromParameters(p);
   r.tc = timeControlFromParameters(p);
@@ -160,6 +161,7 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options) {
   checkNoFluidGravity(p, r.fc);
   r.dem = std::make_unique<dem::DemCase>(p, fs::path(options.caseSource).parent_path().string(),
                                          couplingShapes(r.fc.voxelSize));
+  if (hooks.placeBodies) hooks.placeBodies(*r.dem);
   checkGeometry(p, r);
   r.fluid = std::make_unique<FluidSolver>(r.fc);
   r.coupled = std::make_unique<coupling::CoupledSystem>(*r.fluid, r.dem->system(), r.fc.density,
@@ -391,7 +393,7 @@ RunSummary runCoupledCase(const ParameterSet& params, const RunOptions& options,
     throw InputError("--restart: coupled cases (case.solver = \"coupled\") have no checkpoints "
                      "yet");
   logger().info("HFDIB-VDB {} | case {}", HFDIB_VERSION, options.caseSource);
-  CoupledRun r = buildCoupledRun(params, options);
+  CoupledRun r = buildCoupledRun(params, options, hooks);
   if (hooks.start) hooks.start(*r.fluid, r.dem->system());
   logSetup(params, r);
   const double dt0 = coupledTimeStep(r, r.fluid->maxVelocity());

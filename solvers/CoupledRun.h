@@ -19,12 +19,16 @@ namespace coupling {
 class CoupledSystem;
 }
 namespace dem {
+class DemCase;
 class DemSystem;
 }
 
 /// What a driver built on the coupled run (the rheometer, solvers/rheology/) adds to it; every
 /// hook is optional.
 struct CoupledRunHooks {
+  /// Right after the DemCase is built from the tables, before the bodies are checked against
+  /// the fluid box: bodies the driver places itself (dem::DemCase::addBodies).
+  std::function<void(dem::DemCase&)> placeBodies;
   /// After the case is built and checked, before the first output: initial fields and body
   /// velocities.
   std::function<void(FluidSolver&, dem::DemSystem&)> start;

@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/Parameters.h"
@@ -59,6 +60,16 @@ class DemCase {
   /// body_names.csv in outputDir: id, table name, shape, material, kind (free/fixed/prescribed).
   void writeBodyNames(const std::string& outputDir) const;
 
+  /// Free bodies at rest placed by a driver after the case was built (the rheometer's seeding;
+  /// a coupled case may be built without bodies): of [shape.SHAPE] and [material.MATERIAL],
+  /// named NAME[i] in body_names.csv and messages, `where` ("case.toml:12: ") in front of them.
+  /// Not checked for overlaps (the caller places them apart). The stable DEM step is computed
+  /// again (the DemSystem finalizes itself again at its next step). Throws InputError for an
+  /// unknown shape or material, or a dem.time_step above the new stable step.
+  void addBodies(const std::string& shape, const std::string& material,
+                 const std::vector<std::pair<Vec3, Quat>>& poses, const std::string& name,
+                 const std::string& where = "");
+
   /// Runs to time.end (or time.max_steps) and writes into outputDir: series.csv, body_names.csv,
   /// bodies_NNNNN.csv and snapshots.csv per output time, scene_NNNNN.vdb if output.scene_vdb.
   /// Throws SimulationError when a body's state becomes NaN/Inf.
@@ -69,12 +80,15 @@ class DemCase {
   struct Builder;
   friend struct Builder;
   void writeSnapshot(const std::string& dir, int index, long step) const;
+  /// stable_ and dt_ from the bodies present (after addBodies).
+  void updateTimeStep();
 
   std::unique_ptr<DemSystem> system_;
   std::vector<DemBodyInfo> info_;
-  std::vector<std::string> shapeNames_, wallNames_;
+  std::vector<std::string> shapeNames_, materialNames_, wallNames_;
   LevelSet sceneWall_;  // a level-set wall for the scene files (first one at the origin)
   double dt_ = 0, stable_ = 0, referenceSpeed_ = 1;
+  double dtMax_ = 1e300, idleStep_ = 1;  ///< time.dt_max; the step without contact partners
   bool automatic_ = true, writeScene_ = false, coupled_ = false;
   std::string law_;
 };

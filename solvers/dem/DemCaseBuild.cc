@@ -114,6 +114,7 @@ struct DemCase::Builder {
       m.adhesionEnergy = p.getReal(k + "adhesion_energy");
       m.adhesionRange = p.getReal(k + "adhesion_range");
       materials[name] = c.system_->addMaterial(m);
+      c.materialNames_.push_back(name);
     }
   }
 
@@ -402,12 +403,11 @@ void DemCase::Builder::chooseTimeStep() {
                      "{:.6g}] s, or 0 for the automatic step",
                      explicitStep, c.stable_, c.stable_ * p.getInt("dem.steps_per_contact"),
                      p.getInt("dem.steps_per_contact"), c.stable_));
-  double dt = c.automatic_ ? c.stable_ : explicitStep;
-  if (dt > 1e100) {  // nothing can touch anything: one step per thousandth of the run
-    const double end = p.getReal("time.end");
-    dt = end > 0 ? end / 1000 : 1.0;
-  }
-  c.dt_ = std::min(dt, p.getReal("time.dt_max"));
+  const double end = p.getReal("time.end");
+  c.idleStep_ = end > 0 ? end / 1000 : 1.0;  // nothing can touch anything: a thousandth of the run
+  c.dtMax_ = p.getReal("time.dt_max");
+  const double dt = c.automatic_ ? c.stable_ : explicitStep;
+  c.dt_ = std::min(dt > 1e100 ? c.idleStep_ : dt, c.dtMax_);
 }
 
 DemCase::DemCase(const ParameterSet& params, const std::string& caseDir,
@@ -435,5 +435,35 @@ DemCase::DemCase(const ParameterSet& params, const std::string& caseDir,
 }
 
 DemCase::~DemCase() = default;
+
+void DemCase::addBodies(const std::string& shape, const std::string& material,
+                        const std::vector<std::pair<Vec3, Quat>>& poses, const std::string& name,
+                        const std::string& where) {
+  auto index = [](const std::vector<std::string>& names, const std::string& n, const char* group) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    if (it == names.end())
+      throw InputError(fmt::format("{}: no table [{}.{}] in the case (its [{}.NAME] tables: {})",
+                                   group, group, n, group, listOf(names)));
+    return static_cast<int>(it - names.begin());
+  };
+  const int s = index(shapeNames_, shape, "shape"), m = index(materialNames_, material, "material");
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    system_->addBody(s, m, poses[i].first, poses[i].second, BodyKind::Free);
+    info_.push_back({fmt::format("{}[{}]", name, i), shape, material, where});
+  }
+  updateTimeStep();
+}
+
+void DemCase::updateTimeStep() {
+  stable_ = system_->stableTimeStep();
+  if (automatic_) {
+    dt_ = std::min(stable_ > 1e100 ? idleStep_ : stable_, dtMax_);
+  } else if (dt_ > stable_) {
+    throw InputError(fmt::format("key 'dem.time_step' = {} s is above the stable DEM step "
+                                 "{:.6g} s of the bodies placed after the case was read; "
+                                 "allowed: (0, {:.6g}] s, or 0 for the automatic step",
+                                 dt_, stable_, stable_));
+  }
+}
 
 }  // namespace hfdib::dem

@@ -15,8 +15,10 @@
 #include "engine/SteadyStatistics.h"
 #include "solvers/CoupledRun.h"
 #include "solvers/coupling/CoupledSystem.h"
+#include "solvers/dem/DemCase.h"
 #include "solvers/dem/DemSystem.h"
 #include "solvers/fluid/FluidSolver.h"
+#include "solvers/rheology/Seeding.h"
 
 namespace hfdib::rheology {
 
@@ -38,6 +40,13 @@ void declareRheometerParameters(ParameterSet& p) {
   p.declareInt("rheometer.max_tries", 100000, 1, 100000000, "-",
                "Rheology runs: random positions tried per body (random sequential addition of "
                "bounding spheres) before the fraction is reported as not reachable.");
+  p.declareChoice("rheometer.seeding", "auto", {"auto", "rsa", "compress"},
+                  "Rheology runs: how the bodies are placed. rsa: random sequential addition of "
+                  "bounding spheres in the gap (a [pour.rheometer] table; jams near phi = 0.38 "
+                  "for spheres, far lower for elongated shapes); compress: random sequential "
+                  "addition into a taller box, then DEM compression to the gap in stages "
+                  "(solvers/rheology/Seeding.h; spheres beyond 0.5); auto: rsa below "
+                  "volume_fraction 0.25, compress from it.");
 }
 
 namespace {
@@ -93,6 +102,8 @@ RheometerSetup configureRheometer(ParameterSet& p) {
     requireTable(p, "rheometer.material", "material");
   }
   RheometerSetup s;
+  const std::string& seeding = p.getString("rheometer.seeding");
+  s.compress = phi > 0 && (seeding == "compress" || (seeding == "auto" && phi >= 0.25));
   const Vec3d size = p.getVec3("domain.size");
   s.lengthX = size[0];
   s.lengthY = size[1];
@@ -125,18 +136,56 @@ RheometerSetup configureRheometer(ParameterSet& p) {
   if (phi > 0) {
     // New tables cannot come from --set overrides: they are read as generated TOML.
     const std::string& material = p.getString("rheometer.material");
-    const std::string toml = fmt::format(
+    std::string toml = fmt::format(
         "[wall.rheometer_bottom]\nkind = \"plane\"\nnormal = [0, 0, 1]\npoint = [0, 0, 0]\n"
         "material = \"{0}\"\n"
-        "[wall.rheometer_top]\nkind = \"plane\"\nnormal = [0, 0, -1]\npoint = [0, 0, {3:.17g}]\n"
-        "material = \"{0}\"\n"
-        "[pour.rheometer]\nshape = \"{1}\"\nmaterial = \"{0}\"\nvolume_fraction = {2:.17g}\n"
-        "lo = [0, 0, 0]\nhi = [{4:.17g}, {5:.17g}, {3:.17g}]\nseed = {6}\nmax_tries = {7}\n",
-        material, p.getString("rheometer.shape"), phi, s.gap, s.lengthX, s.lengthY,
-        p.getInt("rheometer.seed"), p.getInt("rheometer.max_tries"));
+        "[wall.rheometer_top]\nkind = \"plane\"\nnormal = [0, 0, -1]\npoint = [0, 0, {1:.17g}]\n"
+        "material = \"{0}\"\n",
+        material, s.gap);
+    if (!s.compress)  // compress: the bodies are added to the built DemCase (placeByCompression)
+      toml += fmt::format(
+          "[pour.rheometer]\nshape = \"{1}\"\nmaterial = \"{0}\"\nvolume_fraction = {2:.17g}\n"
+          "lo = [0, 0, 0]\nhi = [{4:.17g}, {5:.17g}, {3:.17g}]\nseed = {6}\nmax_tries = {7}\n",
+          material, p.getString("rheometer.shape"), phi, s.gap, s.lengthX, s.lengthY,
+          p.getInt("rheometer.seed"), p.getInt("rheometer.max_tries"));
     p.readString(toml, "rheometer (generated from rheometer.*)");
   }
   return s;
+}
+
+SeedingResult placeByCompression(dem::DemCase& demCase, const ParameterSet& p,
+                                 const RheometerSetup& setup) {
+  const std::string& shapeName = p.getString("rheometer.shape");
+  const auto& shapes = demCase.system().shapes();
+  const auto shape = std::find_if(shapes.begin(), shapes.end(), [&](const dem::ContactShape& c) {
+    return c.name == shapeName;
+  });
+  if (shape == shapes.end())
+    throw InputError(at(p, "rheometer.shape") + fmt::format("rheometer.shape = \"{}\": no such "
+                                                            "shape in the DEM", shapeName));
+  const double phi = p.getReal("rheometer.volume_fraction");
+  SeedingRequest q;
+  q.lengthX = setup.lengthX;
+  q.lengthY = setup.lengthY;
+  q.gap = setup.gap;
+  q.count = std::llround(phi * setup.volume() / shape->volume);
+  q.seed = static_cast<std::uint64_t>(p.getInt("rheometer.seed"));
+  q.maxTries = p.getInt("rheometer.max_tries");
+  if (q.count < 1)
+    throw InputError(at(p, "rheometer.volume_fraction") + fmt::format(
+        "rheometer.volume_fraction = {} of the gap ({:.4g} m^3) is less than one body of "
+        "[shape.{}] ({:.4g} m^3)", phi, setup.volume(), shapeName, shape->volume));
+  SeedingResult r;
+  try {
+    r = seedByCompression(*shape, q);
+  } catch (const InputError& e) {
+    throw InputError(at(p, "rheometer.volume_fraction") + e.what());
+  }
+  std::vector<std::pair<dem::Vec3, dem::Quat>> poses;
+  for (const BodyPose& b : r.poses) poses.emplace_back(b.position, b.orientation);
+  demCase.addBodies(shapeName, p.getString("rheometer.material"), poses, "rheometer",
+                    at(p, "rheometer.volume_fraction"));
+  return r;
 }
 
 double wallViscosity(const RheometerSetup& s, double tauBottom, double tauTop) {
@@ -144,9 +193,11 @@ double wallViscosity(const RheometerSetup& s, double tauBottom, double tauTop) {
   return 0.5 * (tauBottom - tauTop) / (s.density * s.viscosity * s.shearRate);
 }
 
-double stressletViscosity(const RheometerSetup& s, const std::vector<coupling::HydroLoad>& loads) {
+double stressletViscosity(const RheometerSetup& s, const std::vector<coupling::HydroLoad>& loads,
+                          const std::vector<dem::Mat3>& contactMoments) {
   double sxz = 0;
   for (const coupling::HydroLoad& l : loads) sxz += 0.5 * (l.moment(0, 2) + l.moment(2, 0));
+  for (const dem::Mat3& m : contactMoments) sxz += 0.5 * (m(0, 2) + m(2, 0));
   return 1 + sxz / (s.volume() * s.density * s.viscosity * s.shearRate);
 }
 
@@ -203,9 +254,12 @@ class Recorder {
       b.setAngularVelocity(Vec3(0, 0.5 * gamma, 0));
     }
     bodies_ = dem.bodies().size();
+    dem_ = &dem;
     if (!dem.shapes().empty() && bodies_ > 0) facts_ = shapeFacts(dem.shapes()[dem.bodies()[0].shape]);
     h_ = fluid.topology().voxelSize();
   }
+
+  void seeded(const SeedingResult& r) { seeding_ = r; }
 
   void step(const FluidSolver& fluid, const coupling::CoupledSystem& coupled) {
     const double tb = fluid.wallShearStress(4)[0], tt = fluid.wallShearStress(5)[0];
@@ -214,7 +268,7 @@ class Recorder {
     tauBottom_.push_back(tb);
     tauTop_.push_back(tt);
     wall_.push_back(wallViscosity(setup_, tb, tt));
-    stresslet_.push_back(stressletViscosity(setup_, coupled.hydroLoads()));
+    stresslet_.push_back(stressletViscosity(setup_, coupled.hydroLoads(), dem_->contactMoments()));
   }
 
   void finish(const std::string& dir, double wallSeconds) const {
@@ -241,6 +295,16 @@ class Recorder {
         {"relative_viscosity_stresslet", estimateJson(s, strain_)},
         {"steps", time_.size()},
         {"wall_seconds", wallSeconds}};
+    if (setup_.compress)
+      j["seeding"] = {{"method", "compress"},
+                      {"height_ratio", seeding_.heightRatio},
+                      {"stages", seeding_.stages},
+                      {"stages_undone", seeding_.undone},
+                      {"dem_steps", seeding_.steps},
+                      {"max_overlap_ratio", seeding_.maxOverlapRatio},
+                      {"seconds", seeding_.seconds}};
+    else
+      j["seeding"] = {{"method", bodies_ > 0 ? "rsa" : "none"}};
     writeFileAtomic(dir + "/rheology.json", j.dump(2) + "\n");
     logger().info("rheometer: phi = {:.4f} ({} bodies), eta_r (plates) = {:.4f} +- {:.4f}{}, "
                   "eta_r (stresslets) = {:.4f} +- {:.4f}{}; {}/rheology.json",
@@ -252,7 +316,9 @@ class Recorder {
   RheometerSetup setup_;
   const ParameterSet& params_;
   ShapeFacts facts_;
+  SeedingResult seeding_;
   size_t bodies_ = 0;
+  const dem::DemSystem* dem_ = nullptr;
   double h_ = 1;
   std::vector<double> time_, strain_, tauBottom_, tauTop_, wall_, stresslet_;
 };
@@ -267,6 +333,10 @@ RunSummary runRheometerCase(ParameterSet params, const RunOptions& options) {
                 setup.lengthY);
   auto recorder = std::make_shared<Recorder>(setup, params);
   CoupledRunHooks hooks;
+  if (setup.compress)
+    hooks.placeBodies = [recorder, &params, &setup](dem::DemCase& dc) {
+      recorder->seeded(placeByCompression(dc, params, setup));
+    };
   hooks.start = [recorder](FluidSolver& f, dem::DemSystem& d) { recorder->start(f, d); };
   hooks.step = [recorder](const FluidSolver& f, const coupling::CoupledSystem& c, double) {
     recorder->step(f, c);
@@ -274,7 +344,17 @@ RunSummary runRheometerCase(ParameterSet params, const RunOptions& options) {
   double wallSeconds = 0;
   std::string dir;
   hooks.finish = [&dir](const std::string& d) { dir = d; };
-  const RunSummary summary = runCoupledCase(params, options, hooks);
+  RunSummary summary;
+  try {
+    summary = runCoupledCase(params, options, hooks);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (setup.compress || what.find("pour.rheometer") == std::string::npos ||
+        what.find("fitted") == std::string::npos)
+      throw;
+    throw InputError(what + "; or set rheometer.seeding = \"compress\" (random sequential "
+                            "addition, then compression: higher fractions)");
+  }
   wallSeconds = summary.wallSeconds;
   if (!options.dryRun) recorder->finish(dir, wallSeconds);
   return summary;

@@ -12,7 +12,8 @@
 //   stresslet: the bulk stress of the suspension, Sigma_xz = eta_f gamma + sum_p S_p,xz / V
 //              (Batchelor 1970), with each body's stresslet S_p the symmetric part of the first
 //              moment of its immersed-boundary force (coupling::HydroLoad::moment):
-//              eta_r = 1 + sum_p S_p,xz / (V rho_f nu gamma). Contact stresses are not included.
+//              eta_r = 1 + sum_p S_p,xz / (V rho_f nu gamma); the contact forces' first moments
+//              (dem::DemSystem::contactMoments, last DEM sub-step) are added to S_p.
 // Both series are averaged over their steady window (MSER truncation, batch-means confidence
 // interval; engine/SteadyStatistics.h). Outputs besides the coupled run's: rheology.csv (per
 // step) and rheology.json (the result, written atomically).
@@ -22,6 +23,12 @@
 #include "engine/Parameters.h"
 #include "solvers/Simulation.h"
 #include "solvers/coupling/ImmersedBoundary.h"
+#include "solvers/dem/RigidBody.h"
+#include "solvers/rheology/Seeding.h"
+
+namespace hfdib::dem {
+class DemCase;
+}
 
 namespace hfdib::rheology {
 
@@ -37,13 +44,17 @@ struct RheometerSetup {
   double density = 0;      ///< rho_f, kg/m^3
   double viscosity = 0;    ///< nu, m^2/s
   double strain = 0;       ///< total strain gamma t to run
+  /// rheometer.seeding resolved: the bodies are placed by seedByCompression (Seeding.h) into the
+  /// built DemCase, not by the [pour.rheometer] table.
+  bool compress = false;
   double volume() const { return gap * lengthX * lengthY; }
 };
 
 /// Checks the rheometer keys and writes the keys it owns into params: boundary.* (x, y periodic;
 /// plates at z_min / z_max moving at -/+ U/2 along x), dem.periodic_x/y and the box, plane DEM
 /// walls at the plates, dem.gravity = 0, the pour [pour.rheometer] of rheometer.shape at
-/// rheometer.volume_fraction, and time.end = strain / gamma. Throws InputError naming the key
+/// rheometer.volume_fraction (not with rheometer.seeding = "compress", or "auto" from phi =
+/// 0.25: RheometerSetup::compress), and time.end = strain / gamma. Throws InputError naming the key
 /// for a key the rheometer owns that the case sets, a missing shape or material, or a case that
 /// is not case.solver = "rheology".
 RheometerSetup configureRheometer(ParameterSet& params);
@@ -51,7 +62,16 @@ RheometerSetup configureRheometer(ParameterSet& params);
 /// Relative viscosity from the plates' tractions (x components, Pa).
 double wallViscosity(const RheometerSetup& s, double tauBottom, double tauTop);
 /// Relative viscosity from the bodies' stresslets (their loads' first moments).
-double stressletViscosity(const RheometerSetup& s, const std::vector<coupling::HydroLoad>& loads);
+/// Relative viscosity from the bodies' stresslets: the symmetric part of their loads' first
+/// moments plus that of their contact forces (the DEM's last evaluation).
+double stressletViscosity(const RheometerSetup& s, const std::vector<coupling::HydroLoad>& loads,
+                          const std::vector<dem::Mat3>& contactMoments);
+
+/// The bodies of a RheometerSetup::compress case: round(phi Lx Ly H / V) of rheometer.shape and
+/// rheometer.material, placed by seedByCompression (rheometer.seed, rheometer.max_tries) and
+/// added to the DemCase as rheometer[i]. Throws InputError naming rheometer.volume_fraction.
+SeedingResult placeByCompression(dem::DemCase& demCase, const ParameterSet& params,
+                                 const RheometerSetup& setup);
 
 /// Runs a case.solver = "rheology" case (params not yet configured).
 RunSummary runRheometerCase(ParameterSet params, const RunOptions& options);

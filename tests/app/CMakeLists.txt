@@ -164,7 +164,7 @@ hfdib_app_test(dem_colloid_bad_hamaker 2 "key 'material.alumina.hamaker_constant
 
 # The rheometer (case.solver = "rheology"): a tiny run writes rheology.json; keys the rheometer owns
 # and a missing shape are refused.
-add_test(NAME app_rheology_tiny COMMAND bash -c "set -e; rm -rf ${OUT}/rheology_tiny; \
+add_test(NAME app_rheology_tiny COMMAND bash -c "set -e; mkdir -p ${OUT}; rm -rf ${OUT}/rheology_tiny; \
   ${HFDIB_BIN} run ${CASES}/rheology_tiny.toml -o ${OUT}/rheology_tiny --threads 1 2>&1 | tee ${OUT}/rheology_tiny.log; \
   grep -Eq 'rheometer: phi = 0\\.0[45][0-9]* \\(3 bodies\\)' ${OUT}/rheology_tiny.log; \
   python3 -c \"import json,sys; j=json.load(open(sys.argv[1])); r=j['relative_viscosity']; assert j['bodies'] == 3 and j['steps'] == 10 and 1.0 < r['mean'] < 1.5, j\" ${OUT}/rheology_tiny/rheology.json; \
@@ -172,4 +172,12 @@ add_test(NAME app_rheology_tiny COMMAND bash -c "set -e; rm -rf ${OUT}/rheology_
 set_tests_properties(app_rheology_tiny PROPERTIES LABELS app TIMEOUT 120)
 hfdib_app_test(rheology_owned_key 2 "key 'boundary.z_max.velocity' is set by the rheometer" run ${CASES}/rheology_tiny.toml -o @OUT@ --set boundary.z_max.velocity=[1,0,0])
 hfdib_app_test(rheology_no_shape 2 "key 'rheometer.shape' = \"rod\" names no \\[shape.NAME\\] table \\(the case has: ball\\)" run ${CASES}/rheology_tiny.toml -o @OUT@ --set rheometer.shape=rod)
-hfdib_app_test(rheology_too_dense 2 "pour.rheometer.*only [0-9]+ of [0-9]+ bodies fitted" run ${CASES}/rheology_tiny.toml -o @OUT@ --set rheometer.volume_fraction=0.5 --set rheometer.max_tries=200)
+hfdib_app_test(rheology_too_dense 2 "pour.rheometer.*only [0-9]+ of [0-9]+ bodies fitted.*rheometer.seeding = \"compress\"" run ${CASES}/rheology_tiny.toml -o @OUT@ --set rheometer.volume_fraction=0.5 --set rheometer.max_tries=200 --set rheometer.seeding=rsa)
+# rheometer.seeding = "compress": random sequential addition into a taller box, then DEM
+# compression to the gap (solvers/rheology/Seeding.h); 16 spheres at phi = 0.3, named rheometer[i].
+add_test(NAME app_rheology_compress COMMAND bash -c "set -e; mkdir -p ${OUT}; rm -rf ${OUT}/rheology_compress; \
+  ${HFDIB_BIN} run ${CASES}/rheology_tiny.toml --set rheometer.seeding=compress --set rheometer.volume_fraction=0.3 -o ${OUT}/rheology_compress --threads 1 2>&1 | tee ${OUT}/rheology_compress.log; \
+  grep -Eq 'seeding: 16 bodies at phi = 0\\.29[0-9]* by compression' ${OUT}/rheology_compress.log; \
+  python3 -c \"import json,sys; j=json.load(open(sys.argv[1])); s=j['seeding']; assert j['bodies'] == 16 and j['steps'] == 10 and s['method'] == 'compress' and s['max_overlap_ratio'] < 1e-3, j\" ${OUT}/rheology_compress/rheology.json; \
+  grep -q '^15,rheometer\\[15\\],ball,ball,free' ${OUT}/rheology_compress/body_names.csv")
+set_tests_properties(app_rheology_compress PROPERTIES LABELS app TIMEOUT 120)

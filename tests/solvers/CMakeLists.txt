@@ -47,3 +47,5 @@ hfdib_add_test(NAME coupling_fixed_sphere LABEL long TIMEOUT 7200
 hfdib_add_test(NAME rheology_rheometer LABEL validation TIMEOUT 900
   SOURCES rheology/test_rheometer.cc LIBS hfdib_solvers nlohmann_json::nlohmann_json)
 target_compile_definitions(rheology_rheometer PRIVATE HFDIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hfdib_add_test(NAME rheology_seeding LABEL validation TIMEOUT 300
+  SOURCES rheology/test_seeding.cc LIBS hfdib_solvers)
