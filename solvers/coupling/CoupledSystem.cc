@@ -95,14 +95,14 @@ int CoupledSystem::step(double dt) {
         dt / minRelaxationTime()));
   }
   std::vector<Vec3> force, torque;
-  demLoads(dt, force, torque);
+  demLoads(force, torque);
   const auto t1 = Clock::now();
   const int sub = dem_.advance(dt, &force, &torque);
   timings_.demSeconds += std::chrono::duration<double>(Clock::now() - t1).count();
   return sub;
 }
 
-void CoupledSystem::demLoads(double, std::vector<Vec3>& force, std::vector<Vec3>& torque) {
+void CoupledSystem::demLoads(std::vector<Vec3>& force, std::vector<Vec3>& torque) {
   const auto& loads = ib_.loads();
   const auto& bodies = dem_.bodies();
   const Vec3 g = dem_.gravity();

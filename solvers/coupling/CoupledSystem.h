@@ -72,7 +72,7 @@ class CoupledSystem {
   void syncBodies();
   /// The loads handed to the DEM for this step: hydrodynamic load and buoyancy, with the
   /// virtual-mass terms (see the file comment).
-  void demLoads(double dt, std::vector<Vec3>& force, std::vector<Vec3>& torque);
+  void demLoads(std::vector<Vec3>& force, std::vector<Vec3>& torque);
   /// The relaxation time of body i (1e300 where nu = 0).
   double relaxationTime(size_t i) const;
 

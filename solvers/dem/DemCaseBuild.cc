@@ -278,7 +278,7 @@ struct DemCase::Builder {
     r.hi = toVec(p.getVec3(k + "hi"));
     if (const double phi = p.getReal(k + "volume_fraction"); phi > 0) {
       const double region = (r.hi - r.lo).cwiseMax(0.0).prod();
-      r.count = std::llround(phi * region / c.system_->shapes()[r.shape].volume);
+      r.count = bodiesForVolumeFraction(phi, region, c.system_->shapes()[r.shape].volume);
       if (r.count < 1)
         fail(k + "volume_fraction",
              fmt::format("[{}]: volume_fraction = {} of the region ({:.4g} m^3) is less than one "

@@ -3,6 +3,7 @@
 // positions of a box region where their bounding sphere touches no earlier body's bounding
 // sphere (periodic images included) and no wall, with uniformly random orientations and
 // velocities. A spatial hash of cell 2 r_max keeps each try O(1).
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,6 +32,13 @@ struct PourBody {
   Quat orientation = Quat::Identity();
   Vec3 velocity = Vec3::Zero();
 };
+
+/// The number of bodies of volume shapeVolume that fill volumeFraction of a region:
+/// round(volumeFraction x regionVolume / shapeVolume).
+inline long long bodiesForVolumeFraction(double volumeFraction, double regionVolume,
+                                         double shapeVolume) {
+  return std::llround(volumeFraction * regionVolume / shapeVolume);
+}
 
 /// Places request.count bodies of bounding radius `radius`. Throws InputError (naming the pour,
 /// how many fitted and the tries) when a body finds no free place in maxTries tries, or when the

@@ -16,6 +16,7 @@
 #include "solvers/CoupledRun.h"
 #include "solvers/coupling/CoupledSystem.h"
 #include "solvers/dem/DemCase.h"
+#include "solvers/dem/DemCasePour.h"
 #include "solvers/dem/DemSystem.h"
 #include "solvers/fluid/FluidSolver.h"
 #include "solvers/rheology/Seeding.h"
@@ -168,7 +169,7 @@ SeedingResult placeByCompression(dem::DemCase& demCase, const ParameterSet& p,
   q.lengthX = setup.lengthX;
   q.lengthY = setup.lengthY;
   q.gap = setup.gap;
-  q.count = std::llround(phi * setup.volume() / shape->volume);
+  q.count = dem::bodiesForVolumeFraction(phi, setup.volume(), shape->volume);
   q.seed = static_cast<std::uint64_t>(p.getInt("rheometer.seed"));
   q.maxTries = p.getInt("rheometer.max_tries");
   if (q.count < 1)
@@ -226,12 +227,13 @@ ShapeFacts shapeFacts(const dem::ContactShape& shape) {
   return f;
 }
 
-nlohmann::json estimateJson(const stats::SteadyEstimate& e, const std::vector<double>& strain) {
+/// windowStart: the strain at the estimate's first sample.
+nlohmann::json estimateJson(const stats::SteadyEstimate& e, double windowStart) {
   return {{"mean", e.mean},
           {"half_width", e.halfWidth},
           {"steady", e.steady},
           {"reason", e.reason},
-          {"window_start_strain", e.start < strain.size() ? strain[e.start] : 0.0},
+          {"window_start_strain", windowStart},
           {"samples", e.samples},
           {"batches", e.batches}};
 }
@@ -264,7 +266,6 @@ class Recorder {
   void step(const FluidSolver& fluid, const coupling::CoupledSystem& coupled) {
     const double tb = fluid.wallShearStress(4)[0], tt = fluid.wallShearStress(5)[0];
     time_.push_back(fluid.time());
-    strain_.push_back(fluid.time() * setup_.shearRate);
     tauBottom_.push_back(tb);
     tauTop_.push_back(tt);
     wall_.push_back(wallViscosity(setup_, tb, tt));
@@ -275,7 +276,7 @@ class Recorder {
     std::string csv = "time,strain,tau_bottom,tau_top,eta_r_wall,eta_r_stresslet\n";
     for (size_t i = 0; i < time_.size(); ++i)
       csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", time_[i],
-                         strain_[i], tauBottom_[i], tauTop_[i], wall_[i], stresslet_[i]);
+                         strain(i), tauBottom_[i], tauTop_[i], wall_[i], stresslet_[i]);
     writeFileAtomic(dir + "/rheology.csv", csv);
     const stats::SteadyEstimate w = stats::steadyMean(wall_), s = stats::steadyMean(stresslet_);
     const double phi = bodies_ * facts_.volume / setup_.volume();
@@ -290,9 +291,9 @@ class Recorder {
         {"gap_over_diameter", bodies_ > 0 ? setup_.gap / facts_.diameter : 0.0},
         {"particle_reynolds", setup_.shearRate * a * a / setup_.viscosity},
         {"shear_rate", setup_.shearRate},
-        {"strain", strain_.empty() ? 0.0 : strain_.back()},
-        {"relative_viscosity", estimateJson(w, strain_)},
-        {"relative_viscosity_stresslet", estimateJson(s, strain_)},
+        {"strain", time_.empty() ? 0.0 : strain(time_.size() - 1)},
+        {"relative_viscosity", estimateJson(w, strain(w.start))},
+        {"relative_viscosity_stresslet", estimateJson(s, strain(s.start))},
         {"steps", time_.size()},
         {"wall_seconds", wallSeconds}};
     if (setup_.compress)
@@ -320,7 +321,10 @@ class Recorder {
   size_t bodies_ = 0;
   const dem::DemSystem* dem_ = nullptr;
   double h_ = 1;
-  std::vector<double> time_, strain_, tauBottom_, tauTop_, wall_, stresslet_;
+  /// Strain gamma t of sample i (0 past the end).
+  double strain(size_t i) const { return i < time_.size() ? time_[i] * setup_.shearRate : 0.0; }
+
+  std::vector<double> time_, tauBottom_, tauTop_, wall_, stresslet_;
 };
 
 }  // namespace
@@ -341,7 +345,6 @@ RunSummary runRheometerCase(ParameterSet params, const RunOptions& options) {
   hooks.step = [recorder](const FluidSolver& f, const coupling::CoupledSystem& c, double) {
     recorder->step(f, c);
   };
-  double wallSeconds = 0;
   std::string dir;
   hooks.finish = [&dir](const std::string& d) { dir = d; };
   RunSummary summary;
@@ -355,8 +358,7 @@ RunSummary runRheometerCase(ParameterSet params, const RunOptions& options) {
     throw InputError(what + "; or set rheometer.seeding = \"compress\" (random sequential "
                             "addition, then compression: higher fractions)");
   }
-  wallSeconds = summary.wallSeconds;
-  if (!options.dryRun) recorder->finish(dir, wallSeconds);
+  if (!options.dryRun) recorder->finish(dir, summary.wallSeconds);
   return summary;
 }
 
