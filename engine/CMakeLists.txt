@@ -4,6 +4,7 @@ find_package(Boost CONFIG REQUIRED COMPONENTS headers)
 add_library(hfdib_engine
   Parameters.cc
   Topology.cc
+  AmrHierarchy.cc
   Log.cc
   RunControl.cc
   SteadyStatistics.cc

@@ -4,6 +4,10 @@ add_library(hfdib_solvers
   fluid/MacGrid.cc
   fluid/FluidSolver.cc
   fluid/FluidParameters.cc
+  amr/CompositeGrid.cc
+  amr/CompositeMultigrid.cc
+  amr/CompositeFluid.cc
+  amr/FixedSphereCase.cc
   coupling/ImmersedBoundary.cc
   coupling/StaticWalls.cc
   coupling/CoupledSystem.cc

@@ -54,3 +54,14 @@ hfdib_add_test(NAME rheology_rheometer LABEL validation TIMEOUT 900
 target_compile_definitions(rheology_rheometer PRIVATE HFDIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hfdib_add_test(NAME rheology_seeding LABEL validation TIMEOUT 300
   SOURCES rheology/test_seeding.cc LIBS hfdib_solvers)
+# Adaptive refinement (issue 8, docs/METHOD.md "Adaptive grid").
+hfdib_add_test(NAME amr_composite_poisson LABEL validation TIMEOUT 300
+  SOURCES amr/test_composite_poisson.cc LIBS hfdib_solvers)
+hfdib_add_test(NAME amr_composite_fluid LABEL validation TIMEOUT 300
+  SOURCES amr/test_composite_fluid.cc LIBS hfdib_solvers)
+hfdib_add_test(NAME amr_adaptive_sphere LABEL validation TIMEOUT 600 FILTER "AdaptiveSphere.Re20"
+  SOURCES amr/test_adaptive_sphere.cc LIBS hfdib_solvers)
+hfdib_add_test(NAME amr_adaptive_sphere LABEL long TIMEOUT 7200 FILTER "AdaptiveSphere.Re100"
+  SOURCES amr/test_adaptive_sphere.cc LIBS hfdib_solvers)
+hfdib_add_test(NAME amr_composite_cavity LABEL validation TIMEOUT 600
+  SOURCES amr/test_composite_cavity.cc LIBS hfdib_solvers)

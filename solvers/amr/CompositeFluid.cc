@@ -1,0 +1,352 @@
+#include "solvers/amr/CompositeFluid.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "engine/Errors.h"
+#include "solvers/fluid/ParallelOps.h"
+
+namespace hfdib {
+
+namespace {
+
+double halfSize(const AmrHierarchy& h, int64_t leaf) {
+  return 0.5 * h.voxelSize(h.leaf(leaf).level);
+}
+
+/// Linear interpolation along the axis to an interior face from the means of its two sides
+/// (centres at half a leaf from the face on either side).
+double interpolate(const AmrHierarchy& h, const CompositeFace& f, const std::vector<double>& v) {
+  const double dl = halfSize(h, f.lo[0]), dh = halfSize(h, f.hi[0]);
+  return (dh * CompositeGrid::sideMean(f, false, v) + dl * CompositeGrid::sideMean(f, true, v)) /
+         (dl + dh);
+}
+
+}  // namespace
+
+CompositeFluid::~CompositeFluid() = default;
+
+CompositeFluid::CompositeFluid(std::shared_ptr<const CompositeGrid> grid,
+                               CompositeFluidSettings settings)
+    : grid_(std::move(grid)), s_(settings), pressureSolver_(*grid_) {
+  if (s_.advection != "central" && s_.advection != "upwind" && s_.advection != "van_leer")
+    throw InputError(fmt::format(
+        "composite fluid: advection = \"{}\" (allowed: central, upwind, van_leer)", s_.advection));
+  for (const CompositeFace& f : grid_->faces())
+    if (f.box >= 0 && (s_.faces[f.box].type == BoundaryType::Outlet) != f.outlet)
+      throw InputError(fmt::format("composite fluid: boundary {} differs from the grid's",
+                                   kFaceNames[f.box]));
+  const size_t n = grid_->cellCount();
+  for (int a = 0; a < 3; ++a) {
+    u_[a].assign(n, 0.0);
+    nPrev_[a].assign(n, 0.0);
+    wallRhs_[a].assign(n, 0.0);
+  }
+  p_.assign(n, 0.0);
+  uf_.assign(grid_->faces().size(), 0.0);
+  // A_v: the pressure operator with walls and inlets as Dirichlet faces (the wall half a cell
+  // from the leaf centre) and outlets as Neumann faces for the velocity.
+  std::vector<Eigen::Triplet<double>> t;
+  for (const CompositeFace& f : grid_->faces()) {
+    if (f.box < 0) continue;
+    const double k = f.area / f.distance;
+    const int64_t c = CompositeGrid::boundaryLeaf(f);
+    t.emplace_back(c, c, f.outlet ? -k : k);
+    if (f.wall)
+      for (int a = 0; a < 3; ++a) wallRhs_[a][c] += k * faceBoundaryVelocity(f, a);
+  }
+  CompositeGrid::Matrix boundary{Eigen::Index(n), Eigen::Index(n)};
+  boundary.setFromTriplets(t.begin(), t.end());
+  viscous_ = grid_->laplacian() + boundary;
+  viscous_.prune(0.0);
+}
+
+double CompositeFluid::faceBoundaryVelocity(const CompositeFace& f, int component) const {
+  const BoundaryFace& b = s_.faces[f.box];
+  if (b.type == BoundaryType::Wall && component == f.axis) return 0.0;  // walls do not move out
+  return b.velocity[component];
+}
+
+void CompositeFluid::interpolateToFaces(const std::array<std::vector<double>, 3>& u,
+                                        std::vector<double>& uf) const {
+  const auto& faces = grid_->faces();
+  const AmrHierarchy& h = grid_->hierarchy();
+  uf.resize(faces.size());
+  forEachIndex(faces.size(), [&](size_t i) {
+    const CompositeFace& f = faces[i];
+    const auto& ua = u[f.axis];
+    if (f.wall) {
+      uf[i] = faceBoundaryVelocity(f, f.axis);
+    } else if (f.outlet) {
+      uf[i] = ua[CompositeGrid::boundaryLeaf(f)];
+    } else {
+      uf[i] = interpolate(h, f, ua);
+    }
+  });
+}
+
+void CompositeFluid::centredGradient(const std::vector<double>& p,
+                                     std::array<std::vector<double>, 3>& g) const {
+  const auto& faces = grid_->faces();
+  for (int a = 0; a < 3; ++a) g[a].assign(grid_->cellCount(), 0.0);
+  std::vector<double> gf;
+  grid_->gradient(p, gf);
+  // The mean of the two sides' gradients (walls: 0). A coarse leaf's side has its own area in
+  // the face; each fine leaf behind a coarse face takes the gradient through its own quarter
+  // (subFaceGradient: the shared face's gradient is consistent at the coarse centre's line, not
+  // at the fine leaf's, and using it there was a first-order error every step).
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const CompositeFace& f = faces[i];
+    const bool cf = CompositeGrid::coarseFine(f);
+    for (int side = 0; side < 2; ++side) {
+      const int m = side ? f.nHi : f.nLo;
+      for (int q = 0; q < m; ++q) {
+        const int64_t c = side ? f.hi[q] : f.lo[q];
+        g[f.axis][c] += 0.5 * (cf && m == 4 ? grid_->subFaceGradient(i, q, p) : gf[i]);
+      }
+    }
+  }
+}
+
+double CompositeFluid::advectedValue(const CompositeFace& f, bool fromLo,
+                                     const std::vector<double>& v, bool limited) const {
+  const double up = CompositeGrid::sideMean(f, !fromLo, v);
+  if (!limited || (fromLo ? f.nLo : f.nHi) != 1) return up;
+  const double down = CompositeGrid::sideMean(f, fromLo, v);
+  // The far-upwind value: across the upwind leaf's opposite face.
+  const int64_t c = fromLo ? f.lo[0] : f.hi[0];
+  const int64_t gi = grid_->faceOf(size_t(c), 2 * f.axis + (fromLo ? 0 : 1));
+  if (gi < 0) return up;  // a periodic axis one leaf long at this level
+  const CompositeFace& g = grid_->faces()[gi];
+  if (g.box >= 0) return up;
+  const double far = CompositeGrid::sideMean(g, !fromLo, v);
+  const double d = down - up;
+  if (d == 0) return up;
+  const double r = (up - far) / d;
+  return up + 0.5 * (r + std::abs(r)) / (1 + std::abs(r)) * d;
+}
+
+void CompositeFluid::coarseFineAdvection(size_t i, double q, int mode,
+                                         std::array<std::vector<double>, 3>& n) const {
+  // Each fine leaf behind the coarse face takes a quarter of the volume flux, with the advected
+  // value through its own quarter: its own value and the coarse leaf's moved sideways to its
+  // line (CompositeGrid::coarseValueAtFine). The coarse leaf takes the sum, so momentum is
+  // conserved; the sideways offsets cancel in that sum for the central value.
+  const CompositeFace& f = grid_->faces()[i];
+  const bool fineHi = f.nHi == 4;
+  const int64_t coarse = fineHi ? f.lo[0] : f.hi[0];
+  const bool fromCoarse = (q > 0) != fineHi;  // the flux leaves the coarse leaf
+  const AmrHierarchy& h = grid_->hierarchy();
+  const double dc = halfSize(h, coarse), df = 0.5 * dc;
+  for (int a = 0; a < 3; ++a)
+    for (int k = 0; k < 4; ++k) {
+      const int64_t fine = fineHi ? f.hi[k] : f.lo[k];
+      const double uc = grid_->coarseValueAtFine(i, k, u_[a]), uf = u_[a][fine];
+      const double v = mode == 0 ? (df * uc + dc * uf) / (dc + df) : (fromCoarse ? uc : uf);
+      const double flux = 0.25 * q * v;  // lo -> hi
+      if (fineHi) {
+        n[a][coarse] += flux;
+        n[a][fine] -= flux;
+      } else {
+        n[a][fine] += flux;
+        n[a][coarse] -= flux;
+      }
+    }
+}
+
+void CompositeFluid::advection(std::array<std::vector<double>, 3>& n) const {
+  const int mode = s_.advection == "central" ? 0 : s_.advection == "upwind" ? 1 : 2;
+  const auto& faces = grid_->faces();
+  const AmrHierarchy& h = grid_->hierarchy();
+  const auto& vol = grid_->volumes();
+  for (int a = 0; a < 3; ++a) n[a].assign(grid_->cellCount(), 0.0);
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const CompositeFace& f = faces[i];
+    const double q = f.area * uf_[i];  // volume flux from lo to hi
+    if (q == 0) continue;
+    if (CompositeGrid::coarseFine(f)) {
+      coarseFineAdvection(i, q, mode, n);
+      continue;
+    }
+    for (int a = 0; a < 3; ++a) {
+      double v;
+      if (f.wall) {
+        v = faceBoundaryVelocity(f, a);
+      } else if (f.outlet) {
+        v = u_[a][CompositeGrid::boundaryLeaf(f)];
+      } else if (mode == 0) {
+        v = interpolate(h, f, u_[a]);
+      } else {
+        v = advectedValue(f, q > 0, u_[a], mode == 2);
+      }
+      for (int k = 0; k < f.nLo; ++k) n[a][f.lo[k]] += q * v / f.nLo;
+      for (int k = 0; k < f.nHi; ++k) n[a][f.hi[k]] -= q * v / f.nHi;
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+    forEachIndex(n[a].size(), [&](size_t c) { n[a][c] /= vol[c]; });
+}
+
+void CompositeFluid::buildViscous(double dt) {
+  if (momentumSolver_ && dt == momentumDt_) return;
+  const auto& vol = grid_->volumes();
+  CompositeGrid::Matrix m = viscous_ * (0.5 * s_.viscosity);
+  for (size_t c = 0; c < vol.size(); ++c) m.coeffRef(Eigen::Index(c), Eigen::Index(c)) += vol[c] / dt;
+  m.makeCompressed();
+  momentumSolver_ = std::make_unique<CompositeMultigrid>(grid_->hierarchyPtr(), std::move(m), false);
+  momentumDt_ = dt;
+}
+
+void CompositeFluid::project(std::vector<double>& ufStar, double dt, std::vector<double>& phi) {
+  std::vector<double> div, gphi;
+  grid_->divergence(ufStar, div);
+  for (double& d : div) d = -d / dt;
+  phi.assign(grid_->cellCount(), 0.0);
+  const auto stats = pressureSolver_.solve(div, phi, s_.pressureTolerance, s_.maxIterations);
+  if (!stats.converged)
+    throw SimulationError(fmt::format(
+        "composite fluid: the pressure solve did not converge in {} iterations (residual {:.3e})",
+        stats.iterations, stats.relativeResidual));
+  pressureIterations_ = stats.iterations;
+  grid_->gradient(phi, gphi);
+  forEachIndex(ufStar.size(), [&](size_t i) { ufStar[i] -= dt * gphi[i]; });
+  std::array<std::vector<double>, 3> gc;
+  centredGradient(phi, gc);
+  for (int a = 0; a < 3; ++a)
+    forEachIndex(u_[a].size(), [&](size_t c) { u_[a][c] -= dt * gc[a][c]; });
+}
+
+void CompositeFluid::setForcing(std::vector<int64_t> leaves, std::vector<double> lambda,
+                                std::vector<Vec3d> target) {
+  if (leaves.size() != lambda.size() || leaves.size() != target.size())
+    throw InputError("composite fluid: forcing lists of different lengths");
+  forcedLeaves_ = std::move(leaves);
+  forcedLambda_ = std::move(lambda);
+  forcedTarget_ = std::move(target);
+}
+
+namespace {
+
+/// Volume average of the old field over the region of cell c of level l.
+double averageOver(const AmrHierarchy& old, const std::vector<double>& v, int l, const Coord3& c) {
+  const int64_t k = old.lookup(l, c);
+  if (k >= 0) return v[k];
+  if (k == AmrHierarchy::kRefined) {
+    double s = 0;
+    for (int d = 0; d < 8; ++d)
+      s += averageOver(old, v, l - 1,
+                       {2 * c[0] + (d >> 2), 2 * c[1] + ((d >> 1) & 1), 2 * c[2] + (d & 1)});
+    return s / 8;
+  }
+  const int64_t up = old.leafAtFinestCell({c[0] << l, c[1] << l, c[2] << l});  // coarser old
+  return v[up];
+}
+
+}  // namespace
+
+void CompositeFluid::regridFrom(const CompositeFluid& old) {
+  const AmrHierarchy& from = old.grid().hierarchy();
+  const AmrHierarchy& to = grid_->hierarchy();
+  if (from.cells(0) != to.cells(0))
+    throw InputError("composite fluid: regridding between different boxes");
+  const size_t n = to.leafCount();
+  forEachIndex(n, [&](size_t c) {
+    const AmrLeaf& lf = to.leaf(c);
+    for (int a = 0; a < 3; ++a) u_[a][c] = averageOver(from, old.u_[a], lf.level, lf.cell);
+    p_[c] = averageOver(from, old.p_, lf.level, lf.cell);
+  });
+  time_ = old.time_;
+  steps_ = old.steps_;
+  haveHistory_ = false;
+  projectInitial();
+}
+
+void CompositeFluid::projectInitial() {
+  interpolateToFaces(u_, uf_);
+  std::vector<double> phi;
+  project(uf_, 1.0, phi);
+}
+
+void CompositeFluid::step(double dt) {
+  const size_t n = grid_->cellCount();
+  const auto& vol = grid_->volumes();
+  // 1. Advection (Adams-Bashforth 2 with a variable step; forward Euler first).
+  std::array<std::vector<double>, 3> adv;
+  advection(adv);
+  const double r = haveHistory_ ? dt / dtPrev_ : 0.0;
+  const double alpha = 1 + 0.5 * r, beta = 0.5 * r;
+  // 2. Crank-Nicolson viscous predictor with the old pressure gradient.
+  std::vector<double> gf;
+  grid_->gradient(p_, gf);
+  std::array<std::vector<double>, 3> gc;
+  centredGradient(p_, gc);
+  buildViscous(dt);
+  std::array<std::vector<double>, 3> uStar;
+  momentumIterations_ = 0;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> au, rhs(n);
+    multiply(viscous_, u_[a], au);
+    const double nu = s_.viscosity, g = s_.bodyForce[a];
+    forEachIndex(n, [&](size_t c) {
+      const double nab = alpha * adv[a][c] - beta * nPrev_[a][c];
+      rhs[c] = vol[c] / dt * u_[a][c] - 0.5 * nu * au[c] + nu * wallRhs_[a][c] +
+               vol[c] * (g - gc[a][c] - nab);
+    });
+    uStar[a] = u_[a];
+    const auto st = momentumSolver_->solve(rhs, uStar[a], s_.momentumTolerance, s_.maxIterations);
+    if (!st.converged)
+      throw SimulationError(fmt::format(
+          "composite fluid: the viscous solve of component {} did not converge in {} iterations "
+          "(relative residual {:.3e}) at step {}",
+          "xyz"[a], st.iterations, st.relativeResidual, steps_ + 1));
+    momentumIterations_ += st.iterations;
+  }
+  nPrev_ = std::move(adv);
+  forcingRate_ = {0, 0, 0};
+  for (size_t k = 0; k < forcedLeaves_.size(); ++k) {
+    const int64_t c = forcedLeaves_[k];
+    for (int a = 0; a < 3; ++a) {
+      const double du = forcedLambda_[k] * (forcedTarget_[k][a] - uStar[a][c]);
+      uStar[a][c] += du;
+      forcingRate_[a] += vol[c] * du / dt;
+    }
+  }
+  // 3. Face velocities of u* with the centred old pressure gradient exchanged for the face one,
+  //    then the exact projection of the faces and the approximate one of the centres.
+  std::array<std::vector<double>, 3> back;
+  for (int a = 0; a < 3; ++a) {
+    back[a].resize(n);
+    forEachIndex(n, [&](size_t c) { back[a][c] = uStar[a][c] + dt * gc[a][c]; });
+  }
+  std::vector<double> ufStar;
+  interpolateToFaces(back, ufStar);
+  const auto& faces = grid_->faces();
+  forEachIndex(ufStar.size(), [&](size_t i) {
+    if (!faces[i].wall) ufStar[i] -= dt * gf[i];
+  });
+  u_ = std::move(uStar);
+  std::vector<double> phi;
+  project(ufStar, dt, phi);
+  uf_ = std::move(ufStar);
+  forEachIndex(n, [&](size_t c) { p_[c] += phi[c]; });
+  for (int a = 0; a < 3; ++a)
+    forEachIndex(n, [&](size_t c) {
+      if (!std::isfinite(u_[a][c]))
+        throw SimulationError(fmt::format("composite fluid: velocity not finite at step {}",
+                                          steps_ + 1));
+    });
+  time_ += dt;
+  dtPrev_ = dt;
+  haveHistory_ = true;
+  ++steps_;
+}
+
+double CompositeFluid::maxDivergence() const {
+  std::vector<double> div;
+  grid_->divergence(uf_, div);
+  const auto& vol = grid_->volumes();
+  return parallelMax(div.size(), [&](size_t c) { return std::abs(div[c]) / vol[c]; });
+}
+
+}  // namespace hfdib

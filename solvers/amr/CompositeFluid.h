@@ -1,0 +1,111 @@
+#pragma once
+// Incompressible Navier-Stokes on a composite (adaptive) grid (issue 8).
+//
+// Unknowns: the velocity u_c at each leaf centre, the pressure p_c, and the normal velocity u_f
+// on each composite face. The face velocities are projected exactly (CompositeGrid: D u_f = 0 on
+// every leaf to the solver tolerance) and carry the advective fluxes; the centred velocities are
+// corrected with the centred pressure gradient: an approximate projection (Almgren, Bell,
+// Colella, Howell & Welcome 1998; Popinet 2003, Gerris). One step (dt):
+//  1. N_c = (1/V_c) sum_f +-A_f u_f u_(f), u_(f) the advected value (`advection`: central,
+//     upwind or van Leer-limited MUSCL); Adams-Bashforth 2.
+//  2. Crank-Nicolson viscous predictor with the flux-form operator A_v (the pressure operator's
+//     faces, with walls and inlets as Dirichlet faces half a cell away and outlets as Neumann):
+//     (V/dt + nu A_v/2) u* = (V/dt - nu A_v/2) u^n + nu b_wall - V (AB2 N) + V (g - G_c p^n),
+//     symmetric positive definite, solved by MGPCG over the levels (CompositeMultigrid).
+//  3. u_f* = I(u* + dt G_c p^n) - dt G_f p^n (I: face interpolation; inlets and walls take their
+//     given normal velocity), A phi = -D u_f* / dt, u_f = u_f* - dt G_f phi,
+//     u^(n+1)_c = u*_c - dt G_c phi, p^(n+1) = p^n + phi (incremental pressure).
+// G_c is the average of the two sides' area-weighted face gradients of a leaf along each axis
+// (wall faces have zero gradient). In a single-level hierarchy this is the collocated scheme of
+// a uniform grid; the MAC FluidSolver stays the solver for uniform grids.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solvers/amr/CompositeGrid.h"
+#include "solvers/amr/CompositeMultigrid.h"
+
+namespace hfdib {
+
+struct CompositeFluidSettings {
+  std::array<BoundaryFace, 6> faces{};  ///< types must match the grid's; wall/inlet velocities
+  double viscosity = 0.01;              ///< kinematic, m^2/s
+  Vec3d bodyForce{0, 0, 0};             ///< m/s^2
+  /// Advected value at a face: "central" (distance-weighted mean of the two sides), "upwind"
+  /// (first order) or "van_leer" (MUSCL with the van Leer limiter on the upwind side; first
+  /// order where the upwind side is the 4 fine leaves of a coarse-fine face or a box face).
+  std::string advection = "van_leer";
+  double pressureTolerance = 1e-9;
+  double momentumTolerance = 1e-10;
+  int maxIterations = 300;
+};
+
+class CompositeFluid {
+ public:
+  CompositeFluid(std::shared_ptr<const CompositeGrid> grid, CompositeFluidSettings settings);
+  ~CompositeFluid();
+
+  /// Cell-centred velocity components (write them, then call projectInitial()).
+  std::array<std::vector<double>, 3>& velocity() { return u_; }
+  const std::array<std::vector<double>, 3>& velocity() const { return u_; }
+  const std::vector<double>& faceVelocity() const { return uf_; }
+  const std::vector<double>& pressure() const { return p_; }
+  const CompositeGrid& grid() const { return *grid_; }
+
+  /// Direct forcing towards a target velocity in the leaves a body covers (fixed bodies): after
+  /// the viscous predictor, u* <- u* + lambda (U - u*) on the listed leaves, lambda the solid
+  /// fraction of the leaf. forcingRate() is then sum V lambda (U - u*) / dt (m^4/s^2): the
+  /// momentum the forcing gives the fluid per unit density and time, minus the body's load.
+  void setForcing(std::vector<int64_t> leaves, std::vector<double> lambda,
+                  std::vector<Vec3d> target);
+  const Vec3d& forcingRate() const { return forcingRate_; }
+
+  /// Face velocities from the centred ones, projected; the centred ones corrected.
+  void projectInitial();
+  /// Regridding: takes the state of `old` (another hierarchy of the same box) and projects it.
+  /// A new leaf inside a coarser or equal old leaf takes its value (injection); a new leaf over
+  /// finer old leaves takes their volume average. Both conserve sum V u exactly, and the
+  /// projection conserves it too (the face gradients telescope). The pressure is carried over
+  /// the same way; the Adams-Bashforth history restarts (the next step is forward Euler).
+  void regridFrom(const CompositeFluid& old);
+  void step(double dt);
+
+  double time() const { return time_; }
+  int steps() const { return steps_; }
+  /// max over leaves of |D u_f| / V (1/s): the face field's divergence after the last step.
+  double maxDivergence() const;
+  int lastPressureIterations() const { return pressureIterations_; }
+  int lastMomentumIterations() const { return momentumIterations_; }
+
+ private:
+  void interpolateToFaces(const std::array<std::vector<double>, 3>& u, std::vector<double>& uf) const;
+  void centredGradient(const std::vector<double>& p, std::array<std::vector<double>, 3>& g) const;
+  void advection(std::array<std::vector<double>, 3>& n) const;
+  double advectedValue(const CompositeFace& f, bool fromLo, const std::vector<double>& v,
+                       bool limited) const;
+  void coarseFineAdvection(size_t face, double q, int mode,
+                           std::array<std::vector<double>, 3>& n) const;
+  double faceBoundaryVelocity(const CompositeFace& f, int component) const;
+  void project(std::vector<double>& ufStar, double dt, std::vector<double>& phi);
+  void buildViscous(double dt);
+
+  std::shared_ptr<const CompositeGrid> grid_;
+  CompositeFluidSettings s_;
+  CompositeMultigrid pressureSolver_;
+  CompositeGrid::Matrix viscous_;          // A_v (flux form, Dirichlet walls)
+  std::array<std::vector<double>, 3> wallRhs_;  // b_wall per component (A_v u - b_wall = -V lap u)
+  std::unique_ptr<CompositeMultigrid> momentumSolver_;
+  double momentumDt_ = 0;
+  std::array<std::vector<double>, 3> u_, nPrev_;
+  std::vector<double> uf_, p_;
+  std::vector<int64_t> forcedLeaves_;
+  std::vector<double> forcedLambda_;
+  std::vector<Vec3d> forcedTarget_;
+  Vec3d forcingRate_{0, 0, 0};
+  double time_ = 0, dtPrev_ = 0;
+  int steps_ = 0, pressureIterations_ = 0, momentumIterations_ = 0;
+  bool haveHistory_ = false;  // an Adams-Bashforth history exists (false after a regrid)
+};
+
+}  // namespace hfdib

@@ -1,0 +1,217 @@
+#include "solvers/amr/CompositeGrid.h"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include "engine/Errors.h"
+
+namespace hfdib {
+
+CompositeGrid::CompositeGrid(std::shared_ptr<const AmrHierarchy> hierarchy,
+                             const std::array<BoundaryType, 6>& boundary)
+    : hierarchy_(std::move(hierarchy)) {
+  for (int a = 0; a < 3; ++a) {
+    const bool p = boundary[2 * a] == BoundaryType::Periodic;
+    if (p != (boundary[2 * a + 1] == BoundaryType::Periodic) || p != hierarchy_->periodic()[a])
+      throw InputError(fmt::format(
+          "composite grid: the {} faces must both be periodic, as the hierarchy's axis, or "
+          "neither",
+          "xyz"[a]));
+  }
+  const size_t n = hierarchy_->leafCount();
+  volume_.resize(n);
+  for (size_t c = 0; c < n; ++c) {
+    const double s = hierarchy_->voxelSize(hierarchy_->leaf(c).level);
+    volume_[c] = s * s * s;
+  }
+  collectFaces(boundary);
+  assemble();
+}
+
+void CompositeGrid::collectFaces(const std::array<BoundaryType, 6>& boundary) {
+  const AmrHierarchy& h = *hierarchy_;
+  const size_t n = h.leafCount();
+  // Each leaf records its box faces, its + faces towards leaves of its own level, and its faces
+  // towards refined neighbours (with their 4 leaves); faces towards a coarser leaf are that
+  // leaf's to record. At most 6 per leaf.
+  std::vector<std::array<CompositeFace, 6>> local(n);
+  std::vector<uint8_t> count(n, 0);
+  tbb::parallel_for(size_t(0), n, [&](size_t c) {
+    const AmrLeaf& lf = h.leaf(c);
+    const double s = h.voxelSize(lf.level);
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side) {
+        CompositeFace f;
+        f.axis = a;
+        f.level = lf.level;
+        f.area = s * s;
+        auto& own = side ? f.lo : f.hi;
+        auto& nOwn = side ? f.nLo : f.nHi;
+        auto& other = side ? f.hi : f.lo;
+        auto& nOther = side ? f.nHi : f.nLo;
+        own[0] = int64_t(c);
+        nOwn = 1;
+        Coord3 m = lf.cell;
+        m[a] += side ? 1 : -1;
+        if (!h.wrapIntoBox(lf.level, m)) {
+          const BoundaryType t = boundary[2 * a + side];
+          f.outlet = t == BoundaryType::Outlet;
+          f.wall = !f.outlet;
+          f.distance = 0.5 * s;
+          f.box = 2 * a + side;
+        } else {
+          const int64_t nb = h.lookup(lf.level, m);
+          if (nb >= 0) {
+            if (!side || nb == int64_t(c)) continue;  // recorded once, by the low leaf
+            other[0] = nb;
+            nOther = 1;
+            f.distance = s;
+          } else if (nb == AmrHierarchy::kRefined) {
+            // The 4 children of m on the face: index 2 m_a + (0 if m is above, 1 if below).
+            const int b = (a + 1) % 3, d = (a + 2) % 3;
+            for (int q = 0; q < 4; ++q) {
+              Coord3 ch;
+              ch[a] = 2 * m[a] + (side ? 0 : 1);
+              ch[b] = 2 * m[b] + (q >> 1);
+              ch[d] = 2 * m[d] + (q & 1);
+              const int64_t leaf = h.lookup(lf.level - 1, ch);
+              if (leaf < 0)
+                throw SimulationError(fmt::format(
+                    "composite grid: leaf {} (level {}) faces a refined cell whose children "
+                    "are refined again across {}{}: the hierarchy is not 2:1 balanced",
+                    c, lf.level, side ? '+' : '-', "xyz"[a]));
+              other[q] = leaf;
+            }
+            nOther = 4;
+            f.distance = 0.75 * s;  // coarse centre to the fine centres' plane
+          } else {
+            continue;  // a coarser leaf: it records the face
+          }
+        }
+        local[c][count[c]++] = f;
+      }
+  });
+  size_t total = 0;
+  for (size_t c = 0; c < n; ++c) total += count[c];
+  faces_.clear();
+  faces_.reserve(total);
+  for (size_t c = 0; c < n; ++c)
+    for (int k = 0; k < count[c]; ++k) {
+      faces_.push_back(local[c][k]);
+      hasOutlet_ = hasOutlet_ || local[c][k].outlet;
+    }
+  faceOf_.assign(6 * n, -1);
+  for (size_t i = 0; i < faces_.size(); ++i) {
+    const CompositeFace& f = faces_[i];
+    for (int q = 0; q < f.nLo; ++q) faceOf_[6 * f.lo[q] + 2 * f.axis + 1] = int64_t(i);
+    for (int q = 0; q < f.nHi; ++q) faceOf_[6 * f.hi[q] + 2 * f.axis] = int64_t(i);
+  }
+}
+
+namespace {
+
+void addFaceTerms(const CompositeFace& f, double k, std::vector<Eigen::Triplet<double>>& t) {
+  // k w w^T with w = 1/n_lo on the low leaves, -1/n_hi on the high ones (a box face: one side).
+  int64_t idx[8];
+  double w[8];
+  int m = 0;
+  for (int q = 0; q < f.nLo; ++q) idx[m] = f.lo[q], w[m++] = 1.0 / f.nLo;
+  for (int q = 0; q < f.nHi; ++q) idx[m] = f.hi[q], w[m++] = -1.0 / f.nHi;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) t.emplace_back(idx[i], idx[j], k * w[i] * w[j]);
+}
+
+}  // namespace
+
+void CompositeGrid::assemble() {
+  const size_t n = cellCount();
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(6 * faces_.size());
+  for (const CompositeFace& f : faces_)
+    if (!f.wall) addFaceTerms(f, f.area / f.distance, t);
+  laplacian_.resize(Eigen::Index(n), Eigen::Index(n));
+  laplacian_.setFromTriplets(t.begin(), t.end());
+  laplacian_.makeCompressed();
+}
+
+std::array<double, 3> CompositeGrid::faceCentre(size_t i) const {
+  const CompositeFace& f = faces_[i];
+  const bool fromLo = f.nLo == 1 && hierarchy_->leaf(f.lo[0]).level == f.level;
+  auto x = hierarchy_->centre(fromLo ? f.lo[0] : f.hi[0]);  // a leaf of the face's size
+  const double half = 0.5 * hierarchy_->voxelSize(f.level);
+  x[f.axis] += fromLo ? half : -half;
+  return x;
+}
+
+void CompositeGrid::divergence(const std::vector<double>& u, std::vector<double>& div) const {
+  // Serial over faces: a leaf's faces are scattered (it is a face's lo or hi), so the sum per leaf
+  // is a scatter; the cost is one pass over the faces.
+  div.assign(cellCount(), 0.0);
+  for (size_t i = 0; i < faces_.size(); ++i) {
+    const CompositeFace& f = faces_[i];
+    const double q = f.area * u[i];
+    for (int k = 0; k < f.nLo; ++k) div[f.lo[k]] += q / f.nLo;
+    for (int k = 0; k < f.nHi; ++k) div[f.hi[k]] -= q / f.nHi;
+  }
+}
+
+void CompositeGrid::gradient(const std::vector<double>& p, std::vector<double>& g) const {
+  g.resize(faces_.size());
+  tbb::parallel_for(size_t(0), faces_.size(), [&](size_t i) {
+    const CompositeFace& f = faces_[i];
+    g[i] = f.wall ? 0.0 : (sideMean(f, true, p) - sideMean(f, false, p)) / f.distance;
+  });
+}
+
+double CompositeGrid::coarseValueAtFine(size_t i, int q, const std::vector<double>& v) const {
+  const CompositeFace& f = faces_[i];
+  const bool fineHi = f.nHi == 4;
+  const int64_t coarse = fineHi ? f.lo[0] : f.hi[0], fine = fineHi ? f.hi[q] : f.lo[q];
+  const auto xc = hierarchy_->centre(coarse), xf = hierarchy_->centre(fine);
+  double value = v[coarse];
+  for (int t = 0; t < 3; ++t) {
+    if (t == f.axis) continue;
+    double m[2], d[2];
+    bool has[2];
+    for (int side = 0; side < 2; ++side) {
+      const int64_t g = faceOf(size_t(coarse), 2 * t + side);
+      has[side] = g >= 0 && faces_[g].box < 0;
+      if (!has[side]) continue;
+      m[side] = sideMean(faces_[g], side == 1, v);
+      d[side] = faces_[g].distance;
+    }
+    double slope = 0;
+    if (has[0] && has[1])
+      slope = (m[1] - m[0]) / (d[0] + d[1]);
+    else if (has[1])
+      slope = (m[1] - value) / d[1];
+    else if (has[0])
+      slope = (value - m[0]) / d[0];
+    value += (xf[t] - xc[t]) * slope;
+  }
+  return value;
+}
+
+double CompositeGrid::subFaceGradient(size_t i, int q, const std::vector<double>& v) const {
+  const CompositeFace& f = faces_[i];
+  const double c = coarseValueAtFine(i, q, v);
+  return f.nHi == 4 ? (v[f.hi[q]] - c) / f.distance : (c - v[f.lo[q]]) / f.distance;
+}
+
+void multiply(const CompositeGrid::Matrix& a, const std::vector<double>& x,
+              std::vector<double>& y) {
+  y.resize(size_t(a.rows()));
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const double* v = a.valuePtr();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(a.rows()), 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t i = r.begin(); i < r.end(); ++i) {
+                        double s = 0;
+                        for (int k = outer[i]; k < outer[i + 1]; ++k) s += v[k] * x[inner[k]];
+                        y[i] = s;
+                      }
+                    });
+}
+
+}  // namespace hfdib

@@ -1,0 +1,128 @@
+// Lid-driven cavity at Re = 100 on a composite grid refined near the walls (quasi-2D: periodic in
+// z) against Ghia, Ghia & Shin (1982, Tables I and II; tests/data/ghia1982_cavity.csv), beside
+// the uniform fine grid of the same scheme.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "solvers/amr/CompositeFluid.h"
+#include "tests/support/ValidationSummary.h"
+
+using namespace hfdib;
+using test::referencePath;
+
+namespace {
+
+struct Ghia {
+  std::vector<double> y, u, x, v;
+};
+
+Ghia readGhia() {
+  std::ifstream in(referencePath("ghia1982_cavity.csv"));
+  Ghia g;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'y') continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ss(line);
+    double y, u100, u1000, x, v100, v1000;
+    ss >> y >> u100 >> u1000 >> x >> v100 >> v1000;
+    g.y.push_back(y), g.u.push_back(u100), g.x.push_back(x), g.v.push_back(v100);
+  }
+  return g;
+}
+
+/// Linear interpolation in a sorted (position -> value) profile with wall values at 0 and 1.
+double at(std::map<double, double> profile, double s, double low, double high) {
+  profile[0.0] = low;
+  profile[1.0] = high;
+  auto hi = profile.lower_bound(s);
+  if (hi == profile.begin()) return hi->second;
+  auto lo = std::prev(hi);
+  return lo->second + (hi->second - lo->second) * (s - lo->first) / (hi->first - lo->first);
+}
+
+struct CavityResult {
+  double maxU = 0, maxV = 0, divergence = 0, seconds = 0;
+  size_t cells = 0;
+  std::vector<size_t> perLevel;
+};
+
+CavityResult cavity(int n, int levels, double bandCells) {
+  const double h = 1.0 / n;
+  auto wallDistance = [](const std::array<double, 3>& x) {
+    return std::min(std::min(x[0], 1 - x[0]), std::min(x[1], 1 - x[1]));
+  };
+  auto hier = AmrHierarchy::build({n, n, 8}, {false, false, true}, h, levels,
+                                  surfaceBandCriterion(wallDistance, h, bandCells * h));
+  CompositeFluidSettings s;
+  for (int f = 0; f < 4; ++f) s.faces[f].type = BoundaryType::Wall;
+  s.faces[3].velocity = {1, 0, 0};  // the lid, y = 1
+  s.faces[4].type = s.faces[5].type = BoundaryType::Periodic;
+  s.viscosity = 0.01;  // Re = U L / nu = 100
+  s.pressureTolerance = 1e-8;
+  s.momentumTolerance = 1e-9;
+  std::array<BoundaryType, 6> t;
+  for (int f = 0; f < 6; ++f) t[f] = s.faces[f].type;
+  CompositeFluid fluid(std::make_shared<CompositeGrid>(hier, t), s);
+  const double dt = 0.4 * h;  // Courant 0.4 on the lid
+  const int steps = int(30.0 / dt);  // t = 30: steady to 1e-4 (the MAC cavity runs to 40)
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) fluid.step(dt);
+  CavityResult r;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Centre-line profiles: the leaves on either side of x = 0.5 (y = 0.5), averaged at equal
+  // height (position), in the plane z < h.
+  std::map<double, double> u, v;
+  std::map<double, int> nu, nv;
+  for (size_t c = 0; c < hier->leafCount(); ++c) {
+    const auto x = hier->centre(c);
+    const double s2 = 0.5 * hier->voxelSize(hier->leaf(c).level);
+    if (x[2] - s2 > 1e-12) continue;
+    if (std::abs(std::abs(x[0] - 0.5) - s2) < 1e-12) {
+      u[x[1]] += fluid.velocity()[0][c];
+      ++nu[x[1]];
+    }
+    if (std::abs(std::abs(x[1] - 0.5) - s2) < 1e-12) {
+      v[x[0]] += fluid.velocity()[1][c];
+      ++nv[x[0]];
+    }
+  }
+  for (auto& [k, val] : u) val /= nu[k];
+  for (auto& [k, val] : v) val /= nv[k];
+  const Ghia g = readGhia();
+  for (size_t i = 0; i < g.y.size(); ++i) {
+    r.maxU = std::max(r.maxU, std::abs(at(u, g.y[i], 0, 1) - g.u[i]));
+    r.maxV = std::max(r.maxV, std::abs(at(v, g.x[i], 0, 0) - g.v[i]));
+  }
+  r.divergence = fluid.maxDivergence();
+  r.cells = hier->leafCount();
+  r.perLevel = hier->leavesPerLevel();
+  return r;
+}
+
+}  // namespace
+
+TEST(CompositeCavity, Re100NearWallRefinement) {
+  const CavityResult uniform = cavity(64, 1, 0);
+  const CavityResult adaptive = cavity(64, 3, 8);
+  std::printf("uniform 64: max |u - Ghia| %.4f, |v - Ghia| %.4f (%zu cells, %.1f s)\n",
+              uniform.maxU, uniform.maxV, uniform.cells, uniform.seconds);
+  std::printf("composite 64/32/16 (band 8 cells at the walls): %.4f, %.4f (%zu cells:",
+              adaptive.maxU, adaptive.maxV, adaptive.cells);
+  for (size_t p : adaptive.perLevel) std::printf(" %zu", p);
+  std::printf("; %.1f s); max div %.2e\n", adaptive.seconds, adaptive.divergence);
+  // Issue 8: within 0.01 U of Ghia (the MAC solver's uniform 64 gives 0.0045 / 0.0082).
+  EXPECT_LT(adaptive.maxU, 0.01);
+  EXPECT_LT(adaptive.maxV, 0.01);
+  test::recordValidation("amr_cavity_re100_walls", "max_dev_u_centreline_over_U", adaptive.maxU,
+                         0, 0.01, "1", adaptive.maxU < 0.01);
+  test::recordValidation("amr_cavity_re100_walls", "max_dev_v_centreline_over_U", adaptive.maxV,
+                         0, 0.01, "1", adaptive.maxV < 0.01);
+}
