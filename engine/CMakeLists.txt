@@ -5,6 +5,7 @@ add_library(hfdib_engine
   Parameters.cc
   Topology.cc
   AmrHierarchy.cc
+  AmrOutput.cc
   Log.cc
   RunControl.cc
   SteadyStatistics.cc

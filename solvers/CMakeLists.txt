@@ -8,6 +8,7 @@ add_library(hfdib_solvers
   amr/CompositeMultigrid.cc
   amr/CompositeFluid.cc
   amr/FixedSphereCase.cc
+  amr/AdaptiveRun.cc
   coupling/ImmersedBoundary.cc
   coupling/StaticWalls.cc
   coupling/CoupledSystem.cc

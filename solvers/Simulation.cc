@@ -17,6 +17,7 @@
 #include "solvers/rheology/Rheometer.h"
 #include "solvers/RunLoop.h"
 #include "solvers/RunOutput.h"
+#include "solvers/amr/AdaptiveRun.h"
 #include "solvers/dem/DemCase.h"
 #include "solvers/fluid/FluidSolver.h"
 
@@ -42,6 +43,7 @@ ParameterSet makeParameterSet() {
   dem::declareDemParameters(p);
   declareCoupledParameters(p);
   rheology::declareRheometerParameters(p);
+  declareRefinementParameters(p);
   return p;
 }
 
@@ -125,10 +127,16 @@ RunSummary runDemCase(const ParameterSet& params, const RunOptions& options) {
 }  // namespace
 
 RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
+  if (adaptiveRequested(params) && params.getString("case.solver") != "fluid")
+    throw InputError(fmt::format(
+        "refinement.levels = {} with case.solver = \"{}\": the adaptive grid runs fluid cases "
+        "only so far (case.solver = \"fluid\"; docs/ADAPTIVE.md)",
+        params.getInt("refinement.levels"), params.getString("case.solver")));
   if (params.getString("case.solver") == "dem") return runDemCase(params, options);
   if (params.getString("case.solver") == "coupled") return runCoupledCase(params, options);
   if (params.getString("case.solver") == "rheology")
     return rheology::runRheometerCase(params, options);
+  if (adaptiveRequested(params)) return runAdaptiveCase(params, options);
   const FluidCase fc = fluidCaseFromParameters(params);
   const TimeControl tc = timeControlFromParameters(params);
   const OutputControl oc = outputControlFromParameters(params);

@@ -184,3 +184,18 @@ add_test(NAME app_rheology_compress COMMAND bash -c "set -e; mkdir -p ${OUT}; rm
   python3 -c \"import json,sys; j=json.load(open(sys.argv[1])); s=j['seeding']; assert j['bodies'] == 16 and j['steps'] == 10 and s['method'] == 'compress' and s['max_overlap_ratio'] < 1e-3, j\" ${OUT}/rheology_compress/rheology.json; \
   grep -q '^15,rheometer\\[15\\],ball,ball,free' ${OUT}/rheology_compress/body_names.csv")
 set_tests_properties(app_rheology_compress PROPERTIES LABELS app TIMEOUT 120)
+
+# Adaptive grid (issue 8): the tiny cavity on 3 levels refined at the walls, its per-level VDB
+# grids, and the inputs it refuses.
+add_test(NAME app_adaptive_cavity COMMAND bash -c "set -e; rm -rf ${OUT}/adaptive; mkdir -p ${OUT}; \
+  ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/adaptive --set refinement.levels=3 \
+    --set refinement.walls=true --set domain.cells=[16,16,8] 2>&1 | tee ${OUT}/adaptive.log; \
+  grep -q 'composite grid: .* leaves (per level' ${OUT}/adaptive.log; grep -q 'done: ' ${OUT}/adaptive.log; \
+  test -s ${OUT}/adaptive/series.csv; \
+  vdb_print ${OUT}/adaptive/fields_00000.vdb | grep -q velocity_level0; \
+  vdb_print ${OUT}/adaptive/fields_00000.vdb | grep -q pressure_level1; echo PASS")
+set_tests_properties(app_adaptive_cavity PROPERTIES LABELS app TIMEOUT 120)
+hfdib_app_test(adaptive_not_divisible 2 "domain.cells = \\[18, 16, 8\\]: with refinement.levels = 3 each count must be a multiple of 2\\^\\(levels - 1\\) = 4" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=3 --set refinement.walls=true --set domain.cells=[18,16,8] --set domain.size=[1.125,1,0.5])
+hfdib_app_test(adaptive_nothing_refined 2 "refinement.levels = 2 but nothing is refined" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=2)
+hfdib_app_test(adaptive_coupled_refused 2 "the adaptive grid runs fluid cases only" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2)
+hfdib_app_test(adaptive_levels_range 2 "key 'refinement.levels' = 7 is out of range; allowed: \\[1, 6\\]" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=7)

@@ -1,0 +1,17 @@
+#pragma once
+// Fluid cases on the adaptive grid from case files (issue 8): the refinement.* keys and the run
+// loop of `hfdib run` when refinement.levels > 1 (docs/ADAPTIVE.md). With one level the uniform
+// MAC solver runs as before.
+#include "engine/Parameters.h"
+#include "solvers/Simulation.h"
+
+namespace hfdib {
+
+void declareRefinementParameters(ParameterSet& params);
+/// Whether the case asks for the adaptive grid (refinement.levels > 1).
+bool adaptiveRequested(const ParameterSet& params);
+/// Runs a fluid case on the composite grid. Throws InputError naming the key for cases it does
+/// not support (restart, static solids, a non-box region, no refinement criterion).
+RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options);
+
+}  // namespace hfdib
