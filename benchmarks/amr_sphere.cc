@@ -15,8 +15,9 @@ int main(int argc, char** argv) {
   const std::string out = argc > 1 ? argv[1] : "amr_sphere.csv";
   const std::string advection = argc > 2 ? argv[2] : "central";
   struct Run { int cpd, levels; double band; };
-  const Run runs[] = {{6, 1, 0},  {8, 1, 0},  {12, 1, 0}, {16, 1, 0}, {8, 3, 4},
-                      {8, 3, 6},  {12, 3, 4}, {12, 3, 6}, {16, 4, 4}, {16, 4, 6}};
+  // Bands in finest cells: 6 at 8/D, 9 at 12/D and 12 at 16/D are the same 0.75 D.
+  const Run runs[] = {{6, 1, 0},  {8, 1, 0},  {12, 1, 0}, {16, 1, 0},  {8, 3, 4},  {8, 3, 6},
+                      {12, 3, 6}, {12, 3, 9}, {16, 3, 8}, {16, 3, 12}, {16, 4, 12}};
   FILE* f = std::fopen(out.c_str(), "w");
   if (!f) {
     std::fprintf(stderr, "cannot write %s\n", out.c_str());

@@ -88,7 +88,6 @@ void CompositeFluid::interpolateToFaces(const std::array<std::vector<double>, 3>
 
 void CompositeFluid::centredGradient(const std::vector<double>& p,
                                      std::array<std::vector<double>, 3>& g) const {
-  const auto& faces = grid_->faces();
   for (int a = 0; a < 3; ++a) g[a].assign(grid_->cellCount(), 0.0);
   std::vector<double> gf;
   grid_->gradient(p, gf);
@@ -96,17 +95,15 @@ void CompositeFluid::centredGradient(const std::vector<double>& p,
   // the face; each fine leaf behind a coarse face takes the gradient through its own quarter
   // (subFaceGradient: the shared face's gradient is consistent at the coarse centre's line, not
   // at the fine leaf's, and using it there was a first-order error every step).
-  for (size_t i = 0; i < faces.size(); ++i) {
-    const CompositeFace& f = faces[i];
-    const bool cf = CompositeGrid::coarseFine(f);
-    for (int side = 0; side < 2; ++side) {
-      const int m = side ? f.nHi : f.nLo;
-      for (int q = 0; q < m; ++q) {
-        const int64_t c = side ? f.hi[q] : f.lo[q];
-        g[f.axis][c] += 0.5 * (cf && m == 4 ? grid_->subFaceGradient(i, q, p) : gf[i]);
-      }
+  forEachIndex(grid_->cellCount(), [&](size_t c) {
+    for (int side = 0; side < 6; ++side) {
+      const int64_t i = grid_->faceOf(c, side);
+      if (i < 0) continue;
+      const CompositeGrid::Slot sl = grid_->slotOf(c, size_t(i));
+      const double gi = sl.count == 4 ? grid_->subFaceGradient(size_t(i), sl.index, p) : gf[i];
+      g[side / 2][c] += 0.5 * gi;
     }
-  }
+  });
 }
 
 double CompositeFluid::advectedValue(const CompositeFace& f, bool fromLo,
@@ -127,32 +124,39 @@ double CompositeFluid::advectedValue(const CompositeFace& f, bool fromLo,
   return up + 0.5 * (r + std::abs(r)) / (1 + std::abs(r)) * d;
 }
 
-void CompositeFluid::coarseFineAdvection(size_t i, double q, int mode,
-                                         std::array<std::vector<double>, 3>& n) const {
-  // Each fine leaf behind the coarse face takes a quarter of the volume flux, with the advected
-  // value through its own quarter: its own value and the coarse leaf's moved sideways to its
-  // line (CompositeGrid::coarseValueAtFine). The coarse leaf takes the sum, so momentum is
+void CompositeFluid::coarseFineValues(size_t i, double q, int mode, int a,
+                                      std::array<double, 4>& v) const {
+  // The advected value through the quarter of the coarse face behind each fine leaf: its own
+  // value and the coarse leaf's moved sideways to its line (CompositeGrid::coarseValueAtFine).
+  // Each fine leaf takes a quarter of the flux and the coarse leaf the sum, so momentum is
   // conserved; the sideways offsets cancel in that sum for the central value.
   const CompositeFace& f = grid_->faces()[i];
   const bool fineHi = f.nHi == 4;
   const int64_t coarse = fineHi ? f.lo[0] : f.hi[0];
-  const bool fromCoarse = (q > 0) != fineHi;  // the flux leaves the coarse leaf
-  const AmrHierarchy& h = grid_->hierarchy();
-  const double dc = halfSize(h, coarse), df = 0.5 * dc;
-  for (int a = 0; a < 3; ++a)
-    for (int k = 0; k < 4; ++k) {
-      const int64_t fine = fineHi ? f.hi[k] : f.lo[k];
-      const double uc = grid_->coarseValueAtFine(i, k, u_[a]), uf = u_[a][fine];
-      const double v = mode == 0 ? (df * uc + dc * uf) / (dc + df) : (fromCoarse ? uc : uf);
-      const double flux = 0.25 * q * v;  // lo -> hi
-      if (fineHi) {
-        n[a][coarse] += flux;
-        n[a][fine] -= flux;
-      } else {
-        n[a][fine] += flux;
-        n[a][coarse] -= flux;
-      }
+  const bool fromCoarse = (q > 0) == fineHi;  // the flux leaves the coarse leaf
+  const double dc = halfSize(grid_->hierarchy(), coarse), df = 0.5 * dc;
+  // van Leer: the far-upwind value across the upwind leaf's opposite face (the coarse leaf's
+  // for the coarse side, each fine leaf's own for the fine side).
+  const bool upIsLo = q > 0;
+  auto farValue = [&](int64_t leaf, double fallback) {
+    const int64_t g = grid_->faceOf(size_t(leaf), 2 * f.axis + (upIsLo ? 0 : 1));
+    if (g < 0 || grid_->faces()[g].box >= 0) return fallback;
+    return CompositeGrid::sideMean(grid_->faces()[g], !upIsLo, u_[a]);
+  };
+  for (int k = 0; k < 4; ++k) {
+    const int64_t fine = fineHi ? f.hi[k] : f.lo[k];
+    const double uc = grid_->coarseValueAtFine(i, k, u_[a]), uf = u_[a][fine];
+    if (mode == 0) {
+      v[k] = (df * uc + dc * uf) / (dc + df);
+      continue;
     }
+    const double up = fromCoarse ? uc : uf, down = fromCoarse ? uf : uc;
+    v[k] = up;
+    if (mode == 2 && down != up) {
+      const double r = (up - farValue(fromCoarse ? coarse : fine, up)) / (down - up);
+      v[k] = up + 0.5 * (r + std::abs(r)) / (1 + std::abs(r)) * (down - up);
+    }
+  }
 }
 
 void CompositeFluid::advection(std::array<std::vector<double>, 3>& n) const {
@@ -160,16 +164,21 @@ void CompositeFluid::advection(std::array<std::vector<double>, 3>& n) const {
   const auto& faces = grid_->faces();
   const AmrHierarchy& h = grid_->hierarchy();
   const auto& vol = grid_->volumes();
-  for (int a = 0; a < 3; ++a) n[a].assign(grid_->cellCount(), 0.0);
-  for (size_t i = 0; i < faces.size(); ++i) {
+  // 1. The momentum flux through every face (lo -> hi), per component; a coarse-fine face has
+  //    one per fine leaf (its quarter). Parallel over faces.
+  std::array<std::vector<std::array<double, 4>>, 3> flux;
+  for (int a = 0; a < 3; ++a) flux[a].assign(faces.size(), {0, 0, 0, 0});
+  forEachIndex(faces.size(), [&](size_t i) {
     const CompositeFace& f = faces[i];
     const double q = f.area * uf_[i];  // volume flux from lo to hi
-    if (q == 0) continue;
-    if (CompositeGrid::coarseFine(f)) {
-      coarseFineAdvection(i, q, mode, n);
-      continue;
-    }
+    if (q == 0) return;
     for (int a = 0; a < 3; ++a) {
+      if (CompositeGrid::coarseFine(f)) {
+        std::array<double, 4> v;
+        coarseFineValues(i, q, mode, a, v);
+        for (int k = 0; k < 4; ++k) flux[a][i][k] = 0.25 * q * v[k];
+        continue;
+      }
       double v;
       if (f.wall) {
         v = faceBoundaryVelocity(f, a);
@@ -180,12 +189,28 @@ void CompositeFluid::advection(std::array<std::vector<double>, 3>& n) const {
       } else {
         v = advectedValue(f, q > 0, u_[a], mode == 2);
       }
-      for (int k = 0; k < f.nLo; ++k) n[a][f.lo[k]] += q * v / f.nLo;
-      for (int k = 0; k < f.nHi; ++k) n[a][f.hi[k]] -= q * v / f.nHi;
+      flux[a][i][0] = q * v;
     }
-  }
-  for (int a = 0; a < 3; ++a)
-    forEachIndex(n[a].size(), [&](size_t c) { n[a][c] /= vol[c]; });
+  });
+  // 2. Gather per leaf over its 6 faces: out of the leaf through its + face, in through its -.
+  for (int a = 0; a < 3; ++a) n[a].assign(grid_->cellCount(), 0.0);
+  forEachIndex(grid_->cellCount(), [&](size_t c) {
+    double s[3] = {0, 0, 0};
+    for (int side = 0; side < 6; ++side) {
+      const int64_t i = grid_->faceOf(c, side);
+      if (i < 0) continue;
+      const CompositeFace& f = faces[i];
+      const double sign = side & 1 ? 1.0 : -1.0;
+      const bool cf = CompositeGrid::coarseFine(f);
+      const int mine = side & 1 ? f.nLo : f.nHi;  // leaves on c's side
+      const int k = cf && mine == 4 ? grid_->slotOf(c, size_t(i)).index : -1;
+      for (int a = 0; a < 3; ++a) {
+        const auto& fl = flux[a][i];
+        s[a] += sign * (k >= 0 ? fl[k] : cf ? fl[0] + fl[1] + fl[2] + fl[3] : fl[0]);
+      }
+    }
+    for (int a = 0; a < 3; ++a) n[a][c] = s[a] / vol[c];
+  });
 }
 
 void CompositeFluid::buildViscous(double dt) {

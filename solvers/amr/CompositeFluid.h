@@ -84,8 +84,8 @@ class CompositeFluid {
   void advection(std::array<std::vector<double>, 3>& n) const;
   double advectedValue(const CompositeFace& f, bool fromLo, const std::vector<double>& v,
                        bool limited) const;
-  void coarseFineAdvection(size_t face, double q, int mode,
-                           std::array<std::vector<double>, 3>& n) const;
+  void coarseFineValues(size_t face, double q, int mode, int component,
+                        std::array<double, 4>& v) const;
   double faceBoundaryVelocity(const CompositeFace& f, int component) const;
   void project(std::vector<double>& ufStar, double dt, std::vector<double>& phi);
   void buildViscous(double dt);

@@ -144,15 +144,19 @@ std::array<double, 3> CompositeGrid::faceCentre(size_t i) const {
 }
 
 void CompositeGrid::divergence(const std::vector<double>& u, std::vector<double>& div) const {
-  // Serial over faces: a leaf's faces are scattered (it is a face's lo or hi), so the sum per leaf
-  // is a scatter; the cost is one pass over the faces.
+  // A gather per leaf over its 6 faces (one per side), in parallel: the + face has the leaf on
+  // its low side (outflow +), the - face on its high side.
   div.assign(cellCount(), 0.0);
-  for (size_t i = 0; i < faces_.size(); ++i) {
-    const CompositeFace& f = faces_[i];
-    const double q = f.area * u[i];
-    for (int k = 0; k < f.nLo; ++k) div[f.lo[k]] += q / f.nLo;
-    for (int k = 0; k < f.nHi; ++k) div[f.hi[k]] -= q / f.nHi;
-  }
+  tbb::parallel_for(size_t(0), cellCount(), [&](size_t c) {
+    double s = 0;
+    for (int side = 0; side < 6; ++side) {
+      const int64_t i = faceOf(c, side);
+      if (i < 0) continue;
+      const CompositeFace& f = faces_[i];
+      s += (side & 1 ? f.area / f.nLo : -f.area / f.nHi) * u[i];
+    }
+    div[c] = s;
+  });
 }
 
 void CompositeGrid::gradient(const std::vector<double>& p, std::vector<double>& g) const {

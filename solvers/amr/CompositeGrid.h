@@ -65,6 +65,21 @@ class CompositeGrid {
   /// coarse-fine face is one face on both sides), except along a periodic axis one leaf long
   /// at the leaf's level (-1: the leaf is its own neighbour).
   int64_t faceOf(size_t c, int side) const { return faceOf_[6 * c + side]; }
+  /// Where leaf c sits in face i: on the low side (true) or the high one, and its position in
+  /// that side's list (0 unless it is one of the 4 fine leaves of a coarse-fine face).
+  struct Slot {
+    bool lo;
+    int index;
+    int count;  ///< leaves on c's side of the face
+  };
+  Slot slotOf(size_t c, size_t i) const {
+    const CompositeFace& f = faces_[i];
+    for (int q = 0; q < f.nLo; ++q)
+      if (f.lo[q] == int64_t(c)) return {true, q, f.nLo};
+    for (int q = 0; q < f.nHi; ++q)
+      if (f.hi[q] == int64_t(c)) return {false, q, f.nHi};
+    return {true, -1, 0};
+  }
   /// Whether face f is a coarse-fine face (4 fine leaves on one side).
   static bool coarseFine(const CompositeFace& f) { return f.nLo == 4 || f.nHi == 4; }
   /// For coarse-fine face i: the coarse leaf's value of v moved sideways to the line of the

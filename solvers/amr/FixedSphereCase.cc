@@ -19,10 +19,24 @@ FixedSphereResult runFixedSphere(const FixedSphereCase& su) {
                      (x[2] - c[2]) * (x[2] - c[2]));
   };
   const auto t0 = std::chrono::steady_clock::now();
-  auto hier = AmrHierarchy::build(
-      n, {false, true, true}, h, su.levels,
-      surfaceBandCriterion([&](const std::array<double, 3>& x) { return std::abs(dist(x) - R); },
-                           h, su.bandCells * h));
+  auto band = surfaceBandCriterion(
+      [&](const std::array<double, 3>& x) { return std::abs(dist(x) - R); }, h, su.bandCells * h);
+  auto wake = [&](int level, const Coord3& cell) {
+    if (su.wakeLength <= 0 || level < 2) return false;
+    const double s = h * double(1 << level);
+    // The cell's box against the cylinder's bounding box (x from the centre to wakeLength).
+    const double x0 = cell[0] * s, x1 = x0 + s;
+    if (x1 <= c[0] || x0 >= c[0] + su.wakeLength * D) return false;
+    for (int a = 1; a < 3; ++a) {
+      const double lo = cell[a] * s, hi = lo + s;
+      if (hi <= c[a] - D || lo >= c[a] + D) return false;
+    }
+    return true;
+  };
+  auto hier = AmrHierarchy::build(n, {false, true, true}, h, su.levels,
+                                  [&](int level, const Coord3& cell) {
+                                    return band(level, cell) || wake(level, cell);
+                                  });
   CompositeFluidSettings s;
   s.faces[0].type = BoundaryType::Inlet;
   s.faces[0].velocity = {U, 0, 0};

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -110,15 +111,19 @@ CavityResult cavity(int n, int levels, double bandCells) {
 }  // namespace
 
 TEST(CompositeCavity, Re100NearWallRefinement) {
-  const CavityResult uniform = cavity(64, 1, 0);
-  const CavityResult adaptive = cavity(64, 3, 8);
-  std::printf("uniform 64: max |u - Ghia| %.4f, |v - Ghia| %.4f (%zu cells, %.1f s)\n",
-              uniform.maxU, uniform.maxV, uniform.cells, uniform.seconds);
-  std::printf("composite 64/32/16 (band 8 cells at the walls): %.4f, %.4f (%zu cells:",
-              adaptive.maxU, adaptive.maxV, adaptive.cells);
+  int levels = 2;
+  double band = 4;
+  if (const char* e = std::getenv("HFDIB_AMR_LEVELS")) levels = std::atoi(e);
+  if (const char* e = std::getenv("HFDIB_AMR_BAND")) band = std::atof(e);
+  // The uniform 64 x 64 grid of the same scheme (one level) gives 0.0040 / 0.0082 (170 s; the
+  // MAC solver's 0.0045 / 0.0082), so only the composite grid runs here.
+  const CavityResult adaptive = cavity(64, levels, band);
+  std::printf("composite 64, %d levels, band %.0f cells at the walls: max |u - Ghia| %.4f, "
+              "|v - Ghia| %.4f (%zu cells of 32768:",
+              levels, band, adaptive.maxU, adaptive.maxV, adaptive.cells);
   for (size_t p : adaptive.perLevel) std::printf(" %zu", p);
   std::printf("; %.1f s); max div %.2e\n", adaptive.seconds, adaptive.divergence);
-  // Issue 8: within 0.01 U of Ghia (the MAC solver's uniform 64 gives 0.0045 / 0.0082).
+  // Issue 8: within 0.01 U of Ghia.
   EXPECT_LT(adaptive.maxU, 0.01);
   EXPECT_LT(adaptive.maxV, 0.01);
   test::recordValidation("amr_cavity_re100_walls", "max_dev_u_centreline_over_U", adaptive.maxU,
