@@ -77,9 +77,7 @@ std::shared_ptr<const AmrHierarchy> AmrHierarchy::build(const std::array<int, 3>
     for (size_t n = 0; n < existing.size(); ++n) {
       if (!flag[n]) continue;
       refined[l].push_back(existing[n]);
-      const Coord3& c = existing[n];
-      for (int d = 0; d < 8; ++d)
-        children.push_back({2 * c[0] + (d >> 2), 2 * c[1] + ((d >> 1) & 1), 2 * c[2] + (d & 1)});
+      for (int d = 0; d < 8; ++d) children.push_back(child(existing[n], d));
     }
     existing.swap(children);
   }
@@ -118,9 +116,7 @@ void AmrHierarchy::indexLeaves(const std::vector<std::vector<Coord3>>& refinedPe
       for (int k = 0; k < top[2]; ++k) existing[levels - 1].push_back({i, j, k});
   for (int l = levels - 1; l >= 1; --l)
     for (const Coord3& c : refined_[l])
-      for (int d = 0; d < 8; ++d)
-        existing[l - 1].push_back(
-            {2 * c[0] + (d >> 2), 2 * c[1] + ((d >> 1) & 1), 2 * c[2] + (d & 1)});
+      for (int d = 0; d < 8; ++d) existing[l - 1].push_back(child(c, d));
   finest_ = levels - 1;
   for (int l = 0; l < levels; ++l) {
     sortUnique(existing[l]);

@@ -5,7 +5,8 @@
 // finest cells [c 2^l, (c + 1) 2^l) along each axis. The coarsest level (L - 1) tiles the whole
 // box. A cell of level l >= 1 is either *refined* (its 8 children of level l - 1 exist) or a
 // *leaf*; every point of the box lies in exactly one leaf. The leaves, numbered finest level
-// first and in OpenVDB's voxel order within a level, are the cells of the composite grid.
+// first and in lexicographic (i, j, k) order within a level, are the cells of the composite
+// grid.
 //
 // Construction (AmrHierarchy::build):
 // 1. Top down: every cell of the coarsest level exists; an existing cell of level l >= 1 is
@@ -37,6 +38,7 @@ class AmrHierarchy {
   static constexpr int64_t kRefined = -2;  ///< the cell exists and has children
 
   /// refine(l, c): whether existing cell c of level l (1 <= l < levels) must have children.
+  /// Called from several threads at once: it must be thread-safe.
   using Criterion = std::function<bool(int level, const Coord3& cell)>;
 
   /// finestCells: the box in cells of level 0; each must be a multiple of 2^(levels - 1)
@@ -51,6 +53,11 @@ class AmrHierarchy {
   std::shared_ptr<const AmrHierarchy> coarsenedTo(int k) const;
 
   ~AmrHierarchy();
+
+  /// Child d (0..7, bits x y z from the high one) of cell c, one level finer.
+  static Coord3 child(const Coord3& c, int d) {
+    return {2 * c[0] + (d >> 2), 2 * c[1] + ((d >> 1) & 1), 2 * c[2] + (d & 1)};
+  }
 
   int levelCount() const { return int(levelCells_.size()); }
   /// The finest level that holds leaves (0 for a hierarchy from build, k after coarsenedTo(k)).

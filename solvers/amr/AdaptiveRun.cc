@@ -81,17 +81,98 @@ std::array<BoundaryType, 6> types(const FluidCase& fc) {
 
 }  // namespace
 
-RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options) {
+namespace {
+
+CompositeFluidSettings settingsFromCase(const FluidCase& fc) {
+  CompositeFluidSettings s;
+  s.faces = fc.faces;
+  s.viscosity = fc.viscosity;
+  s.bodyForce = fc.bodyForce;
+  s.advection = fc.advection;
+  s.pressureTolerance = fc.pressureTolerance;
+  s.momentumTolerance = fc.momentumTolerance;
+  s.maxIterations = std::max(fc.pressureMaxIterations, fc.momentumMaxIterations);
+  return s;
+}
+
+void setInitialField(CompositeFluid& fluid, const FluidCase& fc) {
+  if (fc.initial == "taylor_green") {
+    const AmrHierarchy& h = fluid.grid().hierarchy();
+    const double kx = 2 * M_PI / (fc.cells[0] * fc.voxelSize);
+    const double ky = 2 * M_PI / (fc.cells[1] * fc.voxelSize);
+    for (size_t c = 0; c < h.leafCount(); ++c) {
+      const auto x = h.centre(c);
+      fluid.velocity()[0][c] = fc.initialVelocity * std::sin(kx * x[0]) * std::cos(ky * x[1]);
+      fluid.velocity()[1][c] = -fc.initialVelocity * std::cos(kx * x[0]) * std::sin(ky * x[1]);
+    }
+  }
+  fluid.projectInitial();
+}
+
+Vec3d maxSpeeds(const CompositeFluid& fluid) {
+  Vec3d m{0, 0, 0};
+  const size_t n = fluid.grid().cellCount();
+  for (int a = 0; a < 3; ++a)
+    m[a] = parallelMax(n, [&](size_t c) { return std::abs(fluid.velocity()[a][c]); });
+  return m;
+}
+
+/// The uniform solver's rule on the finest cells: time.cfl on the sum of the largest speeds
+/// (the boundary speeds included), time.diffusion_max, time.dt_max, or time.dt_fixed.
+double timeStep(const TimeControl& tc, const FluidCase& fc, const Vec3d& m, double timeLeft) {
+  double dt = tc.dtFixed;
+  if (dt <= 0) {
+    double speed = m[0] + m[1] + m[2];
+    for (const auto& f : fc.faces)
+      speed = std::max(speed, std::abs(f.velocity[0]) + std::abs(f.velocity[1]) +
+                                  std::abs(f.velocity[2]));
+    dt = speed > 0 ? tc.cfl * fc.voxelSize / speed : tc.dtMax;
+    dt = std::min(dt, tc.diffusionMax * fc.voxelSize * fc.voxelSize / fc.viscosity);
+  }
+  dt = std::min({dt, tc.dtMax, timeLeft});
+  if (!std::isfinite(dt) || dt <= 0)
+    throw SimulationError(fmt::format("adaptive run: time step {} (not finite or not positive)", dt));
+  return dt;
+}
+
+double kineticEnergy(const CompositeFluid& fluid, double density) {
+  const auto& vol = fluid.grid().volumes();
+  const auto& u = fluid.velocity();
+  return deterministicSum(vol.size(), [&](size_t c) {
+    return 0.5 * density * vol[c] * (u[0][c] * u[0][c] + u[1][c] * u[1][c] + u[2][c] * u[2][c]);
+  });
+}
+
+std::string writeFields(const CompositeFluid& fluid, const FluidCase& fc, const std::string& dir,
+                        int& snapshot) {
+  const std::string path = fmt::format("{}/fields_{:05d}.vdb", dir, snapshot++);
+  std::vector<double> p = fluid.pressure();
+  for (double& v : p) v *= fc.density;
+  const auto& u = fluid.velocity();
+  writeAmrVdb(path, fluid.grid().hierarchy(), {{"pressure", &p}},
+              {{"velocity", {&u[0], &u[1], &u[2]}}});
+  return path;
+}
+
+void logGrid(const AmrHierarchy& h, const CompositeGrid& grid, const FluidCase& fc) {
+  std::string per;
+  for (size_t n : h.leavesPerLevel()) per += fmt::format(" {}", n);
+  const size_t uniform = size_t(fc.cells[0]) * fc.cells[1] * fc.cells[2];
+  logger().info("composite grid: {} leaves (per level, finest first:{}), {:.1f}x fewer than the "
+                "uniform {} x {} x {}; {} faces",
+                h.leafCount(), per, double(uniform) / h.leafCount(), fc.cells[0], fc.cells[1],
+                fc.cells[2], grid.faces().size());
+}
+
+void checkCase(const ParameterSet& params, const RunOptions& options, const FluidCase& fc,
+               const TimeControl& tc) {
   if (!options.restartPath.empty())
     throw InputError("--restart: adaptive-grid runs (refinement.levels > 1) have no "
                      "checkpoints yet");
-  const FluidCase fc = fluidCaseFromParameters(params);
   if (fc.region != "box")
     throw InputError(fmt::format("domain.region = \"{}\": adaptive-grid runs (refinement.levels "
                                  "> 1) support the box only",
                                  fc.region));
-  const TimeControl tc = timeControlFromParameters(params);
-  const OutputControl oc = outputControlFromParameters(params);
   if (tc.endTime <= 0 && tc.maxSteps == 0)
     throw InputError("time.end = 0 and time.max_steps = 0: nothing to run");
   const int levels = int(params.getInt("refinement.levels"));
@@ -102,84 +183,48 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
           "domain.cells = [{}, {}, {}]: with refinement.levels = {} each count must be a "
           "multiple of 2^(levels - 1) = {} ({} along {} is not)",
           fc.cells[0], fc.cells[1], fc.cells[2], levels, unit, fc.cells[a], "xyz"[a]));
+}
 
+}  // namespace
+
+RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options) {
+  const FluidCase fc = fluidCaseFromParameters(params);
+  const TimeControl tc = timeControlFromParameters(params);
+  const OutputControl oc = outputControlFromParameters(params);
+  checkCase(params, options, fc, tc);
+  const int levels = int(params.getInt("refinement.levels"));
   logger().info("HFDIB-VDB {} | case {} | adaptive grid, {} levels", HFDIB_VERSION,
                 options.caseSource, levels);
   auto hier = AmrHierarchy::build(fc.cells, {fc.periodic(0), fc.periodic(1), fc.periodic(2)},
                                   fc.voxelSize, levels, criterionFromParameters(params, fc));
   auto grid = std::make_shared<CompositeGrid>(hier, types(fc));
-  CompositeFluidSettings s;
-  s.faces = fc.faces;
-  s.viscosity = fc.viscosity;
-  s.bodyForce = fc.bodyForce;
-  s.advection = fc.advection;
-  s.pressureTolerance = fc.pressureTolerance;
-  s.momentumTolerance = fc.momentumTolerance;
-  s.maxIterations = std::max(fc.pressureMaxIterations, fc.momentumMaxIterations);
-  CompositeFluid fluid(grid, s);
-  const auto per = hier->leavesPerLevel();
-  std::string perText;
-  for (size_t l = 0; l < per.size(); ++l) perText += fmt::format(" {}", per[l]);
-  const size_t uniformCells = size_t(fc.cells[0]) * fc.cells[1] * fc.cells[2];
-  logger().info("composite grid: {} leaves (per level, finest first:{}), {:.1f}x fewer than the "
-                "uniform {} x {} x {}; {} faces",
-                hier->leafCount(), perText, double(uniformCells) / hier->leafCount(), fc.cells[0],
-                fc.cells[1], fc.cells[2], grid->faces().size());
+  CompositeFluid fluid(grid, settingsFromCase(fc));
+  logGrid(*hier, *grid, fc);
   RunSummary summary;
   summary.fluidCells = hier->leafCount();
-  if (fc.initial == "taylor_green") {
-    const double kx = 2 * M_PI / (fc.cells[0] * fc.voxelSize);
-    const double ky = 2 * M_PI / (fc.cells[1] * fc.voxelSize);
-    for (size_t c = 0; c < hier->leafCount(); ++c) {
-      const auto x = hier->centre(c);
-      fluid.velocity()[0][c] = fc.initialVelocity * std::sin(kx * x[0]) * std::cos(ky * x[1]);
-      fluid.velocity()[1][c] = -fc.initialVelocity * std::cos(kx * x[0]) * std::sin(ky * x[1]);
-    }
-  }
-  fluid.projectInitial();
+  setInitialField(fluid, fc);
   if (options.dryRun) {
     logger().info("dry run: case is valid");
     return summary;
   }
   const std::string& dir = options.outputDir;
   detail::prepareRunFolder(params, options);
+  if (oc.xdmf) logger().info("adaptive runs write VDB snapshots only (output.xdmf is ignored)");
   CsvSeries series(dir + "/series.csv",
                    {"step", "time", "dt", "cfl", "kinetic_energy", "max_divergence_h_over_U",
                     "pressure_iterations", "momentum_iterations"});
   int snapshot = 0;
-  auto writeFields = [&]() {
-    const std::string path = fmt::format("{}/fields_{:05d}.vdb", dir, snapshot++);
-    std::vector<double> p = fluid.pressure();
-    for (double& v : p) v *= fc.density;
-    const auto& u = fluid.velocity();
-    writeAmrVdb(path, *hier, {{"pressure", &p}}, {{"velocity", {&u[0], &u[1], &u[2]}}});
-    return path;
-  };
   ProgressReporter progress(tc.endTime);
   const double h = fc.voxelSize;
   double nextSnapshot = oc.fieldsInterval > 0 ? oc.fieldsInterval : 1e300;
   std::string lastGood = "none";
-  const auto& vol = grid->volumes();
-  auto maxSpeeds = [&]() {
-    Vec3d m{0, 0, 0};
-    for (int a = 0; a < 3; ++a)
-      m[a] = parallelMax(hier->leafCount(), [&](size_t c) { return std::abs(fluid.velocity()[a][c]); });
-    return m;
-  };
-  Vec3d m = maxSpeeds();
+  Vec3d m = maxSpeeds(fluid);
   while (!(tc.maxSteps > 0 && fluid.steps() >= tc.maxSteps) &&
          tc.endTime - fluid.time() > 1e-12 * std::max(1.0, tc.endTime)) {
     const double U = detail::referenceSpeed(fc, m);
-    double dt = tc.dtFixed;
-    if (dt <= 0) {
-      double speed = m[0] + m[1] + m[2];
-      for (const auto& f : fc.faces)
-        speed = std::max(speed, std::abs(f.velocity[0]) + std::abs(f.velocity[1]) +
-                                    std::abs(f.velocity[2]));
-      dt = speed > 0 ? tc.cfl * h / speed : tc.dtMax;
-      dt = std::min(dt, tc.diffusionMax * h * h / fc.viscosity);
-    }
-    dt = std::min({dt, tc.dtMax, tc.endTime - fluid.time()});
+    const double dt = timeStep(tc, fc, m, tc.endTime - fluid.time());
+    std::array<std::vector<double>, 3> before;
+    if (tc.steadyTolerance > 0) before = fluid.velocity();
     try {
       fluid.step(dt);
     } catch (const SimulationError& e) {
@@ -187,25 +232,34 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
                                         "Reduce time.cfl or time.dt_fixed.",
                                         e.what(), fluid.time(), lastGood));
     }
-    m = maxSpeeds();
+    m = maxSpeeds(fluid);
     const double cfl = (m[0] + m[1] + m[2]) * dt / h;
     const double div = fluid.maxDivergence() * h / U;
-    if (fluid.steps() % oc.seriesEvery == 0) {
-      double ke = 0;
-      for (size_t c = 0; c < vol.size(); ++c)
-        for (int a = 0; a < 3; ++a) ke += 0.5 * fc.density * vol[c] * std::pow(fluid.velocity()[a][c], 2);
-      series.append({double(fluid.steps()), fluid.time(), dt, cfl, ke, div,
+    if (fluid.steps() % oc.seriesEvery == 0)
+      series.append({double(fluid.steps()), fluid.time(), dt, cfl,
+                     kineticEnergy(fluid, fc.density), div,
                      double(fluid.lastPressureIterations()),
                      double(fluid.lastMomentumIterations())});
-    }
     if (fluid.steps() % oc.progressEvery == 0)
       progress.report(fluid.steps(), fluid.time(), dt, cfl, div, fluid.lastPressureIterations());
     if (fluid.time() >= nextSnapshot - 1e-12 * nextSnapshot) {
-      lastGood = writeFields();
+      lastGood = writeFields(fluid, fc, dir, snapshot);
       nextSnapshot += oc.fieldsInterval;
     }
+    if (tc.steadyTolerance > 0) {  // max |du| / dt h / U^2, as the uniform solver
+      double change = 0;
+      for (int a = 0; a < 3; ++a)
+        change = std::max(change, parallelMax(before[a].size(), [&](size_t c) {
+                            return std::abs(fluid.velocity()[a][c] - before[a][c]);
+                          }));
+      if (change / dt * h / (U * U) < tc.steadyTolerance) {
+        logger().info("steady state reached at step {} (t = {:.6g} s)", fluid.steps(),
+                      fluid.time());
+        break;
+      }
+    }
   }
-  lastGood = writeFields();
+  lastGood = writeFields(fluid, fc, dir, snapshot);
   summary.steps = fluid.steps();
   summary.time = fluid.time();
   summary.wallSeconds = progress.wallSeconds();

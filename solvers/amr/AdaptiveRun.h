@@ -11,7 +11,8 @@ void declareRefinementParameters(ParameterSet& params);
 /// Whether the case asks for the adaptive grid (refinement.levels > 1).
 bool adaptiveRequested(const ParameterSet& params);
 /// Runs a fluid case on the composite grid. Throws InputError naming the key for cases it does
-/// not support (restart, static solids, a non-box region, no refinement criterion).
+/// not support (restart, a non-box region, counts not multiples of 2^(levels - 1), no
+/// refinement criterion). Writes VDB snapshots only (no XDMF) and no checkpoints.
 RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options);
 
 }  // namespace hfdib

@@ -33,10 +33,31 @@ CompositeFluid::CompositeFluid(std::shared_ptr<const CompositeGrid> grid,
   if (s_.advection != "central" && s_.advection != "upwind" && s_.advection != "van_leer")
     throw InputError(fmt::format(
         "composite fluid: advection = \"{}\" (allowed: central, upwind, van_leer)", s_.advection));
+  for (int a = 0; a < 3; ++a)
+    for (int side = 0; side < 2; ++side) {
+      const BoundaryType t = s_.faces[2 * a + side].type;
+      if ((t == BoundaryType::Periodic) != grid_->hierarchy().periodic()[a])
+        throw InputError(fmt::format("composite fluid: boundary {} differs from the grid's",
+                                     kFaceNames[2 * a + side]));
+    }
   for (const CompositeFace& f : grid_->faces())
     if (f.box >= 0 && (s_.faces[f.box].type == BoundaryType::Outlet) != f.outlet)
       throw InputError(fmt::format("composite fluid: boundary {} differs from the grid's",
                                    kFaceNames[f.box]));
+  // A closed box (no outlet) whose inlets bring a net inflow has no divergence-free solution.
+  if (!grid_->hasOutlet()) {
+    double inflow = 0;
+    for (const CompositeFace& f : grid_->faces())
+      if (f.wall) inflow += (f.nLo ? -1.0 : 1.0) * f.area * faceBoundaryVelocity(f, f.axis);
+    double area = 0;
+    for (const CompositeFace& f : grid_->faces())
+      if (f.box >= 0) area += f.area;
+    if (std::abs(inflow) > 1e-12 * area * (1 + std::abs(inflow)))
+      throw InputError(fmt::format(
+          "composite fluid: the inlets bring a net volume flux of {:.6g} m^3/s into a box "
+          "without an outlet",
+          inflow));
+  }
   const size_t n = grid_->cellCount();
   for (int a = 0; a < 3; ++a) {
     u_[a].assign(n, 0.0);
@@ -106,61 +127,69 @@ void CompositeFluid::centredGradient(const std::vector<double>& p,
   });
 }
 
-double CompositeFluid::advectedValue(const CompositeFace& f, bool fromLo,
-                                     const std::vector<double>& v, bool limited) const {
-  const double up = CompositeGrid::sideMean(f, !fromLo, v);
-  if (!limited || (fromLo ? f.nLo : f.nHi) != 1) return up;
-  const double down = CompositeGrid::sideMean(f, fromLo, v);
-  // The far-upwind value: across the upwind leaf's opposite face.
-  const int64_t c = fromLo ? f.lo[0] : f.hi[0];
-  const int64_t gi = grid_->faceOf(size_t(c), 2 * f.axis + (fromLo ? 0 : 1));
-  if (gi < 0) return up;  // a periodic axis one leaf long at this level
-  const CompositeFace& g = grid_->faces()[gi];
-  if (g.box >= 0) return up;
-  const double far = CompositeGrid::sideMean(g, !fromLo, v);
+namespace {
+
+/// MUSCL with the van Leer limiter psi(r) = (r + |r|) / (1 + |r|), r = (up - far) / (down - up).
+double vanLeer(double up, double down, double far) {
   const double d = down - up;
   if (d == 0) return up;
   const double r = (up - far) / d;
   return up + 0.5 * (r + std::abs(r)) / (1 + std::abs(r)) * d;
 }
 
-void CompositeFluid::coarseFineValues(size_t i, double q, int mode, int a,
+}  // namespace
+
+double CompositeFluid::farUpwind(size_t leaf, int axis, bool upIsLo, const std::vector<double>& v,
+                                 double fallback) const {
+  // Across the upwind leaf's face opposite to the advecting face: its - face when the flow comes
+  // from the low side. Box faces and one-leaf periodic axes give the fallback.
+  const int64_t g = grid_->faceOf(leaf, 2 * axis + (upIsLo ? 0 : 1));
+  if (g < 0 || grid_->faces()[g].box >= 0) return fallback;
+  return CompositeGrid::sideMean(grid_->faces()[g], !upIsLo, v);
+}
+
+double CompositeFluid::advectedValue(const CompositeFace& f, bool fromLo,
+                                     const std::vector<double>& v, Advection mode) const {
+  // A face between two leaves of one level (coarse-fine faces: coarseFineValues).
+  const double up = CompositeGrid::sideMean(f, !fromLo, v);
+  if (mode == Advection::Upwind) return up;
+  const double down = CompositeGrid::sideMean(f, fromLo, v);
+  const int64_t c = fromLo ? f.lo[0] : f.hi[0];
+  return vanLeer(up, down, farUpwind(size_t(c), f.axis, fromLo, v, up));
+}
+
+void CompositeFluid::coarseFineValues(size_t i, double flux, Advection mode, int a,
                                       std::array<double, 4>& v) const {
   // The advected value through the quarter of the coarse face behind each fine leaf: its own
   // value and the coarse leaf's moved sideways to its line (CompositeGrid::coarseValueAtFine).
   // Each fine leaf takes a quarter of the flux and the coarse leaf the sum, so momentum is
-  // conserved; the sideways offsets cancel in that sum for the central value.
+  // conserved; the sideways offsets cancel in that sum for the central value. van Leer takes
+  // the far-upwind value behind the upwind leaf: the coarse leaf's for the coarse side, each
+  // fine leaf's own for the fine side.
   const CompositeFace& f = grid_->faces()[i];
-  const bool fineHi = f.nHi == 4;
+  const bool fineHi = f.nHi == 4, upIsLo = flux > 0;
   const int64_t coarse = fineHi ? f.lo[0] : f.hi[0];
-  const bool fromCoarse = (q > 0) == fineHi;  // the flux leaves the coarse leaf
+  const bool fromCoarse = upIsLo == fineHi;  // the flux leaves the coarse leaf
   const double dc = halfSize(grid_->hierarchy(), coarse), df = 0.5 * dc;
-  // van Leer: the far-upwind value across the upwind leaf's opposite face (the coarse leaf's
-  // for the coarse side, each fine leaf's own for the fine side).
-  const bool upIsLo = q > 0;
-  auto farValue = [&](int64_t leaf, double fallback) {
-    const int64_t g = grid_->faceOf(size_t(leaf), 2 * f.axis + (upIsLo ? 0 : 1));
-    if (g < 0 || grid_->faces()[g].box >= 0) return fallback;
-    return CompositeGrid::sideMean(grid_->faces()[g], !upIsLo, u_[a]);
-  };
   for (int k = 0; k < 4; ++k) {
     const int64_t fine = fineHi ? f.hi[k] : f.lo[k];
     const double uc = grid_->coarseValueAtFine(i, k, u_[a]), uf = u_[a][fine];
-    if (mode == 0) {
+    if (mode == Advection::Central) {
       v[k] = (df * uc + dc * uf) / (dc + df);
       continue;
     }
     const double up = fromCoarse ? uc : uf, down = fromCoarse ? uf : uc;
-    v[k] = up;
-    if (mode == 2 && down != up) {
-      const double r = (up - farValue(fromCoarse ? coarse : fine, up)) / (down - up);
-      v[k] = up + 0.5 * (r + std::abs(r)) / (1 + std::abs(r)) * (down - up);
-    }
+    v[k] = mode == Advection::Upwind
+               ? up
+               : vanLeer(up, down,
+                         farUpwind(size_t(fromCoarse ? coarse : fine), f.axis, upIsLo, u_[a], up));
   }
 }
 
 void CompositeFluid::advection(std::array<std::vector<double>, 3>& n) const {
-  const int mode = s_.advection == "central" ? 0 : s_.advection == "upwind" ? 1 : 2;
+  const Advection mode = s_.advection == "central" ? Advection::Central
+                         : s_.advection == "upwind" ? Advection::Upwind
+                                                    : Advection::VanLeer;
   const auto& faces = grid_->faces();
   const AmrHierarchy& h = grid_->hierarchy();
   const auto& vol = grid_->volumes();
@@ -184,10 +213,10 @@ void CompositeFluid::advection(std::array<std::vector<double>, 3>& n) const {
         v = faceBoundaryVelocity(f, a);
       } else if (f.outlet) {
         v = u_[a][CompositeGrid::boundaryLeaf(f)];
-      } else if (mode == 0) {
+      } else if (mode == Advection::Central) {
         v = interpolate(h, f, u_[a]);
       } else {
-        v = advectedValue(f, q > 0, u_[a], mode == 2);
+        v = advectedValue(f, q > 0, u_[a], mode);
       }
       flux[a][i][0] = q * v;
     }
@@ -214,11 +243,18 @@ void CompositeFluid::advection(std::array<std::vector<double>, 3>& n) const {
 }
 
 void CompositeFluid::buildViscous(double dt) {
-  if (momentumSolver_ && dt == momentumDt_) return;
+  if (momentumSolver_ && dt == operatorDt_) return;
   const auto& vol = grid_->volumes();
   CompositeGrid::Matrix m = viscous_ * (0.5 * s_.viscosity);
   for (size_t c = 0; c < vol.size(); ++c) m.coeffRef(Eigen::Index(c), Eigen::Index(c)) += vol[c] / dt;
   m.makeCompressed();
+  operatorDt_ = dt;
+  // The multigrid (Galerkin products, CHOLMOD) is rebuilt only when dt has moved by more than
+  // 20 % since it was built; in between it preconditions the current operator (setOperator).
+  if (momentumSolver_ && std::abs(dt / momentumDt_ - 1) < 0.2) {
+    momentumSolver_->setOperator(std::move(m));
+    return;
+  }
   momentumSolver_ = std::make_unique<CompositeMultigrid>(grid_->hierarchyPtr(), std::move(m), false);
   momentumDt_ = dt;
 }
@@ -259,9 +295,7 @@ double averageOver(const AmrHierarchy& old, const std::vector<double>& v, int l,
   if (k >= 0) return v[k];
   if (k == AmrHierarchy::kRefined) {
     double s = 0;
-    for (int d = 0; d < 8; ++d)
-      s += averageOver(old, v, l - 1,
-                       {2 * c[0] + (d >> 2), 2 * c[1] + ((d >> 1) & 1), 2 * c[2] + (d & 1)});
+    for (int d = 0; d < 8; ++d) s += averageOver(old, v, l - 1, AmrHierarchy::child(c, d));
     return s / 8;
   }
   const int64_t up = old.leafAtFinestCell({c[0] << l, c[1] << l, c[2] << l});  // coarser old
@@ -273,8 +307,10 @@ double averageOver(const AmrHierarchy& old, const std::vector<double>& v, int l,
 void CompositeFluid::regridFrom(const CompositeFluid& old) {
   const AmrHierarchy& from = old.grid().hierarchy();
   const AmrHierarchy& to = grid_->hierarchy();
-  if (from.cells(0) != to.cells(0))
-    throw InputError("composite fluid: regridding between different boxes");
+  if (from.cells(0) != to.cells(0) || from.levelCount() != to.levelCount() ||
+      from.periodic() != to.periodic())
+    throw InputError("composite fluid: regridding needs the same box, level count and periodic "
+                     "axes");
   const size_t n = to.leafCount();
   forEachIndex(n, [&](size_t c) {
     const AmrLeaf& lf = to.leaf(c);
@@ -355,12 +391,13 @@ void CompositeFluid::step(double dt) {
   project(ufStar, dt, phi);
   uf_ = std::move(ufStar);
   forEachIndex(n, [&](size_t c) { p_[c] += phi[c]; });
-  for (int a = 0; a < 3; ++a)
-    forEachIndex(n, [&](size_t c) {
-      if (!std::isfinite(u_[a][c]))
-        throw SimulationError(fmt::format("composite fluid: velocity not finite at step {}",
-                                          steps_ + 1));
-    });
+  for (int a = 0; a < 3; ++a) {
+    const double bad = deterministicSum(n, [&](size_t c) { return std::isfinite(u_[a][c]) ? 0.0 : 1.0; });
+    if (bad > 0)
+      throw SimulationError(fmt::format("composite fluid: velocity {} not finite in {:.0f} leaves "
+                                        "at step {}",
+                                        "xyz"[a], bad, steps_ + 1));
+  }
   time_ += dt;
   dtPrev_ = dt;
   haveHistory_ = true;

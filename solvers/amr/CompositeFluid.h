@@ -7,7 +7,8 @@
 // corrected with the centred pressure gradient: an approximate projection (Almgren, Bell,
 // Colella, Howell & Welcome 1998; Popinet 2003, Gerris). One step (dt):
 //  1. N_c = (1/V_c) sum_f +-A_f u_f u_(f), u_(f) the advected value (`advection`: central,
-//     upwind or van Leer-limited MUSCL); Adams-Bashforth 2.
+//     upwind or van Leer-limited MUSCL; at a coarse-fine face one value per fine quarter, with
+//     the coarse value moved sideways); Adams-Bashforth 2.
 //  2. Crank-Nicolson viscous predictor with the flux-form operator A_v (the pressure operator's
 //     faces, with walls and inlets as Dirichlet faces half a cell away and outlets as Neumann):
 //     (V/dt + nu A_v/2) u* = (V/dt - nu A_v/2) u^n + nu b_wall - V (AB2 N) + V (g - G_c p^n),
@@ -15,8 +16,8 @@
 //  3. u_f* = I(u* + dt G_c p^n) - dt G_f p^n (I: face interpolation; inlets and walls take their
 //     given normal velocity), A phi = -D u_f* / dt, u_f = u_f* - dt G_f phi,
 //     u^(n+1)_c = u*_c - dt G_c phi, p^(n+1) = p^n + phi (incremental pressure).
-// G_c is the average of the two sides' area-weighted face gradients of a leaf along each axis
-// (wall faces have zero gradient). In a single-level hierarchy this is the collocated scheme of
+// G_c is the mean of a leaf's two face gradients along each axis (wall faces: zero gradient; a
+// fine leaf behind a coarse face: the gradient through its own quarter, subFaceGradient). In a single-level hierarchy this is the collocated scheme of
 // a uniform grid; the MAC FluidSolver stays the solver for uniform grids.
 #include <array>
 #include <memory>
@@ -33,8 +34,8 @@ struct CompositeFluidSettings {
   double viscosity = 0.01;              ///< kinematic, m^2/s
   Vec3d bodyForce{0, 0, 0};             ///< m/s^2
   /// Advected value at a face: "central" (distance-weighted mean of the two sides), "upwind"
-  /// (first order) or "van_leer" (MUSCL with the van Leer limiter on the upwind side; first
-  /// order where the upwind side is the 4 fine leaves of a coarse-fine face or a box face).
+  /// (first order) or "van_leer" (MUSCL with the van Leer limiter from the upwind leaf and the
+  /// one behind it; first order where there is none behind it: a box face).
   std::string advection = "van_leer";
   double pressureTolerance = 1e-9;
   double momentumTolerance = 1e-10;
@@ -82,9 +83,12 @@ class CompositeFluid {
   void interpolateToFaces(const std::array<std::vector<double>, 3>& u, std::vector<double>& uf) const;
   void centredGradient(const std::vector<double>& p, std::array<std::vector<double>, 3>& g) const;
   void advection(std::array<std::vector<double>, 3>& n) const;
+  enum class Advection { Central, Upwind, VanLeer };
+  double farUpwind(size_t leaf, int axis, bool upIsLo, const std::vector<double>& v,
+                   double fallback) const;
   double advectedValue(const CompositeFace& f, bool fromLo, const std::vector<double>& v,
-                       bool limited) const;
-  void coarseFineValues(size_t face, double q, int mode, int component,
+                       Advection mode) const;
+  void coarseFineValues(size_t face, double flux, Advection mode, int component,
                         std::array<double, 4>& v) const;
   double faceBoundaryVelocity(const CompositeFace& f, int component) const;
   void project(std::vector<double>& ufStar, double dt, std::vector<double>& phi);
@@ -96,7 +100,8 @@ class CompositeFluid {
   CompositeGrid::Matrix viscous_;          // A_v (flux form, Dirichlet walls)
   std::array<std::vector<double>, 3> wallRhs_;  // b_wall per component (A_v u - b_wall = -V lap u)
   std::unique_ptr<CompositeMultigrid> momentumSolver_;
-  double momentumDt_ = 0;
+  double momentumDt_ = 0;   // dt the momentum multigrid was built for
+  double operatorDt_ = 0;   // dt of the current viscous operator
   std::array<std::vector<double>, 3> u_, nPrev_;
   std::vector<double> uf_, p_;
   std::vector<int64_t> forcedLeaves_;

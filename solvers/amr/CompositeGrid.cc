@@ -28,78 +28,82 @@ CompositeGrid::CompositeGrid(std::shared_ptr<const AmrHierarchy> hierarchy,
   assemble();
 }
 
-void CompositeGrid::collectFaces(const std::array<BoundaryType, 6>& boundary) {
+bool CompositeGrid::faceOnSide(size_t c, int a, int side, const std::array<BoundaryType, 6>& boundary,
+                               CompositeFace& f) const {
   const AmrHierarchy& h = *hierarchy_;
-  const size_t n = h.leafCount();
+  const AmrLeaf& lf = h.leaf(c);
+  const double s = h.voxelSize(lf.level);
+  f = CompositeFace();
+  f.axis = a;
+  f.level = lf.level;
+  f.area = s * s;
+  auto& own = side ? f.lo : f.hi;
+  auto& other = side ? f.hi : f.lo;
+  (side ? f.nLo : f.nHi) = 1;
+  own[0] = int64_t(c);
+  Coord3 m = lf.cell;
+  m[a] += side ? 1 : -1;
+  if (!h.wrapIntoBox(lf.level, m)) {
+    f.outlet = boundary[2 * a + side] == BoundaryType::Outlet;
+    f.wall = !f.outlet;
+    f.distance = 0.5 * s;
+    f.box = 2 * a + side;
+    return true;
+  }
+  const int64_t nb = h.lookup(lf.level, m);
+  if (nb >= 0) {
+    if (!side || nb == int64_t(c)) return false;  // recorded once, by the low leaf
+    other[0] = nb;
+    (side ? f.nHi : f.nLo) = 1;
+    f.distance = s;
+    return true;
+  }
+  if (nb != AmrHierarchy::kRefined) return false;  // a coarser leaf: it records the face
+  // The 4 children of m on the face: index 2 m_a + (0 if m is above, 1 if below). 2:1 balance
+  // makes them leaves; a refined child is reported by collectFaces (missing: -1).
+  const int b = (a + 1) % 3, d = (a + 2) % 3;
+  for (int q = 0; q < 4; ++q) {
+    Coord3 ch;
+    ch[a] = 2 * m[a] + (side ? 0 : 1);
+    ch[b] = 2 * m[b] + (q >> 1);
+    ch[d] = 2 * m[d] + (q & 1);
+    other[q] = h.lookup(lf.level - 1, ch);
+  }
+  (side ? f.nHi : f.nLo) = 4;
+  f.distance = 0.75 * s;  // coarse centre to the fine centres' plane
+  return true;
+}
+
+void CompositeGrid::collectFaces(const std::array<BoundaryType, 6>& boundary) {
+  const size_t n = hierarchy_->leafCount();
   // Each leaf records its box faces, its + faces towards leaves of its own level, and its faces
   // towards refined neighbours (with their 4 leaves); faces towards a coarser leaf are that
-  // leaf's to record. At most 6 per leaf.
-  std::vector<std::array<CompositeFace, 6>> local(n);
-  std::vector<uint8_t> count(n, 0);
+  // leaf's to record. Two passes (count, then fill at the prefix offsets), both parallel.
+  std::vector<uint32_t> count(n + 1, 0);
   tbb::parallel_for(size_t(0), n, [&](size_t c) {
-    const AmrLeaf& lf = h.leaf(c);
-    const double s = h.voxelSize(lf.level);
-    for (int a = 0; a < 3; ++a)
-      for (int side = 0; side < 2; ++side) {
-        CompositeFace f;
-        f.axis = a;
-        f.level = lf.level;
-        f.area = s * s;
-        auto& own = side ? f.lo : f.hi;
-        auto& nOwn = side ? f.nLo : f.nHi;
-        auto& other = side ? f.hi : f.lo;
-        auto& nOther = side ? f.nHi : f.nLo;
-        own[0] = int64_t(c);
-        nOwn = 1;
-        Coord3 m = lf.cell;
-        m[a] += side ? 1 : -1;
-        if (!h.wrapIntoBox(lf.level, m)) {
-          const BoundaryType t = boundary[2 * a + side];
-          f.outlet = t == BoundaryType::Outlet;
-          f.wall = !f.outlet;
-          f.distance = 0.5 * s;
-          f.box = 2 * a + side;
-        } else {
-          const int64_t nb = h.lookup(lf.level, m);
-          if (nb >= 0) {
-            if (!side || nb == int64_t(c)) continue;  // recorded once, by the low leaf
-            other[0] = nb;
-            nOther = 1;
-            f.distance = s;
-          } else if (nb == AmrHierarchy::kRefined) {
-            // The 4 children of m on the face: index 2 m_a + (0 if m is above, 1 if below).
-            const int b = (a + 1) % 3, d = (a + 2) % 3;
-            for (int q = 0; q < 4; ++q) {
-              Coord3 ch;
-              ch[a] = 2 * m[a] + (side ? 0 : 1);
-              ch[b] = 2 * m[b] + (q >> 1);
-              ch[d] = 2 * m[d] + (q & 1);
-              const int64_t leaf = h.lookup(lf.level - 1, ch);
-              if (leaf < 0)
-                throw SimulationError(fmt::format(
-                    "composite grid: leaf {} (level {}) faces a refined cell whose children "
-                    "are refined again across {}{}: the hierarchy is not 2:1 balanced",
-                    c, lf.level, side ? '+' : '-', "xyz"[a]));
-              other[q] = leaf;
-            }
-            nOther = 4;
-            f.distance = 0.75 * s;  // coarse centre to the fine centres' plane
-          } else {
-            continue;  // a coarser leaf: it records the face
-          }
-        }
-        local[c][count[c]++] = f;
-      }
+    CompositeFace f;
+    for (int side = 0; side < 6; ++side) count[c + 1] += faceOnSide(c, side / 2, side % 2, boundary, f);
   });
-  size_t total = 0;
-  for (size_t c = 0; c < n; ++c) total += count[c];
-  faces_.clear();
-  faces_.reserve(total);
-  for (size_t c = 0; c < n; ++c)
-    for (int k = 0; k < count[c]; ++k) {
-      faces_.push_back(local[c][k]);
-      hasOutlet_ = hasOutlet_ || local[c][k].outlet;
-    }
+  std::vector<size_t> offset(n + 1, 0);
+  for (size_t c = 0; c < n; ++c) offset[c + 1] = offset[c] + count[c + 1];
+  faces_.assign(offset[n], CompositeFace());
+  tbb::parallel_for(size_t(0), n, [&](size_t c) {
+    size_t k = offset[c];
+    for (int side = 0; side < 6; ++side)
+      if (faceOnSide(c, side / 2, side % 2, boundary, faces_[k])) ++k;
+  });
+  for (size_t i = 0; i < faces_.size(); ++i) {
+    const CompositeFace& f = faces_[i];
+    hasOutlet_ = hasOutlet_ || f.outlet;
+    if (!coarseFine(f)) continue;
+    const auto& fine = f.nLo == 4 ? f.lo : f.hi;
+    for (int64_t leaf : fine)
+      if (leaf < 0)
+        throw SimulationError(fmt::format(
+            "composite grid: a level-{} leaf faces a refined cell whose children are refined "
+            "again across {}: the hierarchy is not 2:1 balanced",
+            f.level, "xyz"[f.axis]));
+  }
   faceOf_.assign(6 * n, -1);
   for (size_t i = 0; i < faces_.size(); ++i) {
     const CompositeFace& f = faces_[i];

@@ -5,8 +5,8 @@
 // Faces. Between two leaves of one level: one face of that level. Between a leaf of level l + 1
 // and the 4 leaves of level l behind one of its sides (2:1 balance): one face of the coarse
 // leaf's size, shared by the 4 fine leaves; each of them takes a quarter of its flux, which is
-// its own face's area. Faces on the box are walls (normal velocity given), outlets (p = 0 half a
-// cell outside) or wrap to the opposite side (periodic).
+// its own face's area. Faces on the box are walls (normal velocity given), outlets (p = 0 on the
+// box face) or wrap to the opposite side (periodic).
 //
 // Operators, in flux form (volume-integrated, units m^3 / m^2 / m), with pbar the mean of p over
 // the leaves of one side of a face:
@@ -111,6 +111,10 @@ class CompositeGrid {
 
  private:
   void collectFaces(const std::array<BoundaryType, 6>& boundary);
+  /// The face on side `side` (0: -, 1: +) of leaf c along axis a, if c records it (see
+  /// collectFaces); false otherwise (f is then unspecified).
+  bool faceOnSide(size_t c, int a, int side, const std::array<BoundaryType, 6>& boundary,
+                  CompositeFace& f) const;
   void assemble();
 
   std::shared_ptr<const AmrHierarchy> hierarchy_;

@@ -44,6 +44,11 @@ CompositeMultigrid::CompositeMultigrid(std::shared_ptr<const AmrHierarchy> hier,
                                        CompositeGrid::Matrix a, bool singular,
                                        CompositeMultigridOptions options)
     : options_(options), singular_(singular) {
+  if (options_.sweeps < 1)
+    throw InputError(fmt::format("composite multigrid: sweeps = {} (at least 1: the first sweep "
+                                 "starts each V-cycle from zero)",
+                                 options_.sweeps));
+  op_ = a;
   while (true) {
     auto level = std::make_unique<Level>();
     const size_t n = size_t(a.rows());
@@ -96,6 +101,12 @@ CompositeMultigrid::CompositeMultigrid(std::shared_ptr<const AmrHierarchy> hier,
     throw SimulationError("composite multigrid: the coarsest-level factorisation failed");
 }
 
+void CompositeMultigrid::setOperator(CompositeGrid::Matrix a) {
+  if (a.rows() != op_.rows() || a.cols() != op_.cols())
+    throw InputError("composite multigrid: setOperator with a different size");
+  op_ = std::move(a);
+}
+
 void CompositeMultigrid::removeMean(std::vector<double>& v) const {
   if (!singular_) return;
   const double mean = deterministicSum(v.size(), [&](size_t i) { return v[i]; }) / v.size();
@@ -135,7 +146,7 @@ void CompositeMultigrid::vcycle(int k) {
 
 PoissonSolveStats CompositeMultigrid::solve(const std::vector<double>& bIn, std::vector<double>& x,
                                             double tolerance, int maxIterations) {
-  const CompositeGrid::Matrix& a = levels_[0]->a;
+  const CompositeGrid::Matrix& a = op_;
   const size_t n = bIn.size();
   x.resize(n, 0.0);
   std::vector<double> b = bIn, r(n), z(n), p(n), q(n);

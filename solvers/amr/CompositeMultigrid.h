@@ -23,9 +23,9 @@ namespace hfdib {
 
 struct CompositeMultigridOptions {
   int maxCoarseCells = 1000;
-  int sweeps = 2;                 ///< Jacobi sweeps before and after the coarse correction
+  int sweeps = 2;                 ///< Jacobi sweeps before and after the correction (>= 1)
   double jacobiWeight = 0.8;
-  double correctionWeight = 1.6;  ///< in (0, 2): keeps the V-cycle positive definite
+  double correctionWeight = 1.6;  ///< in (0, 2); convergence measured, docs/ADAPTIVE.md
 };
 
 class CompositeMultigrid {
@@ -38,6 +38,11 @@ class CompositeMultigrid {
                      bool singular, CompositeMultigridOptions options = {});
   ~CompositeMultigrid();
 
+  /// Replaces the operator the conjugate gradients iterate on (same sparsity and leaves), keeping
+  /// the V-cycle built for the old one as the preconditioner: any fixed symmetric positive
+  /// definite V-cycle is a valid one, it only converges slower as the operators drift apart.
+  /// (The implicit viscous operator V/dt + nu A/2 changes with every adaptive step.)
+  void setOperator(CompositeGrid::Matrix a);
   /// Solves A x = b to ||r|| <= tolerance ||b||; x holds the initial guess.
   PoissonSolveStats solve(const std::vector<double>& b, std::vector<double>& x, double tolerance,
                           int maxIterations);
@@ -54,6 +59,7 @@ class CompositeMultigrid {
 
   CompositeMultigridOptions options_;
   std::vector<std::unique_ptr<Level>> levels_;
+  CompositeGrid::Matrix op_;  // the operator of solve(); levels_[0]->a unless setOperator
   std::unique_ptr<CoarseSolver> coarse_;
   bool singular_ = false;
 };

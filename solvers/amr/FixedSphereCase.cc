@@ -1,6 +1,7 @@
 #include "solvers/amr/FixedSphereCase.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
 #include "solvers/amr/CompositeFluid.h"
@@ -70,9 +71,10 @@ FixedSphereResult runFixedSphere(const FixedSphereCase& su) {
   const int steps = int(su.endTime / dt + 0.5);
   double drag = 0;
   int averaged = 0;
+  const int window = std::max(1, steps / 5);  // the last fifth of the run
   for (int k = 0; k < steps; ++k) {
     fluid.step(dt);
-    if (k >= steps - steps / 5) {
+    if (k >= steps - window) {
       drag += -fluid.forcingRate()[0];
       ++averaged;
     }

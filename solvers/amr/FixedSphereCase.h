@@ -22,8 +22,8 @@ struct FixedSphereCase {
   double courant = 0.5;                ///< dt = courant h / U on level 0
   int levels = 1;
   double bandCells = 6;
-  /// Wake refinement: the cylinder of radius D behind the sphere, this long (in D), is kept at
-  /// level 1 (2 h) or finer; 0: none.
+  /// Wake refinement: the square prism of half-width D behind the sphere's centre, this long
+  /// (in D), is kept at level 1 (2 h) or finer; 0: none.
   double wakeLength = 0;
   std::string advection = "van_leer";
 };

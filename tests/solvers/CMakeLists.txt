@@ -41,7 +41,12 @@ hfdib_add_test(NAME coupling_periodic_array LABEL long TIMEOUT 7200
   FILTER "PeriodicArray.Medium:PeriodicArray.Fine"
   SOURCES coupling/test_periodic_array.cc LIBS hfdib_solvers hfdib_geometry)
 hfdib_add_test(NAME coupling_couette_sphere LABEL validation TIMEOUT 900
-  SOURCES coupling/test_couette_sphere.cc LIBS hfdib_solvers hfdib_geometry)
+  FILTER "CouetteSphere.*:-CouetteSphere.MigratesToTheCentrePlane"
+  TESTNAME coupling_couette_sphere SOURCES coupling/test_couette_sphere.cc
+  LIBS hfdib_solvers hfdib_geometry)
+hfdib_add_test(NAME coupling_couette_sphere LABEL long TIMEOUT 7200
+  FILTER "CouetteSphere.MigratesToTheCentrePlane" SOURCES coupling/test_couette_sphere.cc
+  LIBS hfdib_solvers hfdib_geometry)
 hfdib_add_test(NAME coupling_settling_sphere LABEL long TIMEOUT 7200
   SOURCES coupling/test_settling_sphere.cc LIBS hfdib_solvers hfdib_geometry)
 hfdib_add_test(NAME coupling_fixed_sphere LABEL validation TIMEOUT 900
@@ -54,7 +59,7 @@ hfdib_add_test(NAME rheology_rheometer LABEL validation TIMEOUT 900
 target_compile_definitions(rheology_rheometer PRIVATE HFDIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hfdib_add_test(NAME rheology_seeding LABEL validation TIMEOUT 300
   SOURCES rheology/test_seeding.cc LIBS hfdib_solvers)
-# Adaptive refinement (issue 8, docs/METHOD.md "Adaptive grid").
+# Adaptive refinement (issue 8, docs/ADAPTIVE.md).
 hfdib_add_test(NAME amr_composite_poisson LABEL validation TIMEOUT 300
   SOURCES amr/test_composite_poisson.cc LIBS hfdib_solvers)
 hfdib_add_test(NAME amr_composite_fluid LABEL validation TIMEOUT 300

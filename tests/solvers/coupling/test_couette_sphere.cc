@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include "geometry/Shapes.h"
 #include "engine/Errors.h"
@@ -24,11 +25,15 @@ struct SpinResult {
   double drift = 0;      ///< |x - x0| / D
   double seconds = 0;
   long steps = 0;
+  std::vector<std::array<double, 4>> track;  ///< t gamma, z / D from the centre, spin ratio, KE / KE_couette
 };
 
-SpinResult runSpin(double cellsPerDiameter, double gapInD, double offsetInD, double endTime) {
+/// nu sets the particle Reynolds number gamma D^2 / nu (gamma = 0.1, D = 1): 0.1 by default.
+/// trackEvery > 0: records the track every that many steps.
+SpinResult runSpin(double cellsPerDiameter, double gapInD, double offsetInD, double endTime,
+                   double nu = 1, long trackEvery = 0) {
   const auto t0 = std::chrono::steady_clock::now();
-  const double D = 1, nu = 1, shear = 0.1;
+  const double D = 1, shear = 0.1;
   const int n = static_cast<int>(std::lround(gapInD * cellsPerDiameter));
   const double h = D / cellsPerDiameter, L = n * h, U = shear * L;
   ParameterSet p = makeParameterSet();
@@ -63,9 +68,23 @@ SpinResult runSpin(double cellsPerDiameter, double gapInD, double offsetInD, dou
   const double dtFraction = std::getenv("HFDIB_SPIN_DTF") ? std::atof(std::getenv("HFDIB_SPIN_DTF")) : 0.25;
   const double dt = dtFraction * densityRatio * 0.25 * D * D / (15 * nu);
   SpinResult r;
+  // Kinetic energy of the fluid (MAC faces, per unit density) against the undisturbed Couette
+  // flow's, L^3 gamma^2 L^2 / 24.
+  const double keCouette = L * L * L * shear * shear * L * L / 24;
+  auto kinetic = [&]() {
+    double ke = 0;
+    for (int a = 0; a < 3; ++a)
+      for (double v : fluid.velocity()[a]) ke += 0.5 * v * v * h * h * h;
+    return ke / keCouette;
+  };
+  // The explicit step limit dt <= tau / 4 and a Courant number of 0.5 on the wall speed.
+  const double dtStep = std::min(dt, 0.5 * h / (0.5 * U));
   while (fluid.time() < endTime * D * D / nu) {
-    coupled.step(dt);
+    coupled.step(dtStep);
     ++r.steps;
+    if (trackEvery > 0 && r.steps % trackEvery == 0)
+      r.track.push_back({fluid.time() * shear, (dem.bodies()[0].state.position.z() - 0.5 * L) / D,
+                         dem.bodies()[0].angularVelocity().y() / (0.5 * shear), kinetic()});
     if (std::getenv("HFDIB_SPIN_TRACE") && r.steps % 50 == 0)
       fmt::print("  t {:.3f} omega_y {:.6f} x {:.5f} {:.5f} {:.5f}\n", fluid.time(),
                  dem.bodies()[0].angularVelocity().y() / (0.5 * shear),
@@ -73,6 +92,9 @@ SpinResult runSpin(double cellsPerDiameter, double gapInD, double offsetInD, dou
                  dem.bodies()[0].state.position.z());
   }
   r.spinRatio = dem.bodies()[0].angularVelocity().y() / (0.5 * shear);
+  if (trackEvery > 0)
+    r.track.push_back({fluid.time() * shear, (dem.bodies()[0].state.position.z() - 0.5 * L) / D,
+                       r.spinRatio, kinetic()});
   const Vec3 d = dem.bodies()[0].state.position - x0;
   r.drift = std::hypot(d.y(), d.z()) / D;  // x: carried along by the local flow
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -109,6 +131,40 @@ TEST(CouetteSphere, LightSphereSpins) {
                          0.02, "-", ok);
   EXPECT_TRUE(ok);
   EXPECT_LE(r.drift, 1e-3);
+}
+
+// A free neutrally buoyant sphere released 0.5 D above the centre plane of the Couette flow at
+// Re_p = gamma D^2 / nu = 2 migrates towards the centre plane, the stable equilibrium of a
+// neutrally buoyant body in plane Couette flow (Feng, Hu & Joseph 1994, J. Fluid Mech. 277:271,
+// in 2D; inertial migration), spins at the local half shear rate and leaves the flow's kinetic
+// energy steady (no drift from the coupling). `long`: about 10^3 steps.
+TEST(CouetteSphere, MigratesToTheCentrePlane) {
+  const double endGammaT = std::getenv("HFDIB_MIGRATE_END") ? std::atof(std::getenv("HFDIB_MIGRATE_END")) : 60;
+  const double nu = 0.05, shear = 0.1;
+  const SpinResult r = runSpin(8, 4, 0.5, endGammaT / shear * nu, nu, 20);
+  fmt::print("t*gamma   z/D from centre   omega/(gamma/2)   KE/KE_couette\n");
+  for (const auto& p : r.track) fmt::print("{:8.2f} {:14.5f} {:14.5f} {:14.5f}\n", p[0], p[1], p[2], p[3]);
+  ASSERT_GE(r.track.size(), 4u);
+  const double z0 = 0.5, zEnd = r.track.back()[1];
+  // Monotone approach: every tracked z is below the one before it (to 1e-4 D of noise).
+  bool monotone = true;
+  for (size_t k = 1; k < r.track.size(); ++k)
+    monotone = monotone && r.track[k][1] <= r.track[k - 1][1] + 1e-4;
+  // Energy: over the second half of the run the fluid's kinetic energy changes by less than
+  // 1 % (the walls drive the flow; a coupling that injects energy would make it grow).
+  const auto& mid = r.track[r.track.size() / 2];
+  const double keDrift = std::abs(r.track.back()[3] - mid[3]) / mid[3];
+  fmt::print("migration {:.3f} D -> {:.3f} D in {:.0f} shear times ({} steps, {:.0f} s); KE drift "
+             "over the second half {:.2e}; final spin ratio {:.4f}\n",
+             z0, zEnd, r.track.back()[0], r.steps, r.seconds, keDrift, r.spinRatio);
+  EXPECT_TRUE(monotone);
+  EXPECT_LT(zEnd, z0 - 0.05);  // it has moved measurably towards the centre plane
+  EXPECT_GT(zEnd, -0.05);      // and not through it
+  EXPECT_LT(keDrift, 0.01);
+  test::recordValidation("ib_couette_sphere_migration", "z_end_over_D", zEnd, 0.0, z0, "-",
+                         zEnd < z0 - 0.05 && zEnd > -0.05 && monotone);
+  test::recordValidation("ib_couette_sphere_migration", "kinetic_energy_drift", keDrift, 0, 0.01,
+                         "-", keDrift < 0.01);
 }
 
 // Stability limits of the coupling (measured with this case and a rising sphere,
