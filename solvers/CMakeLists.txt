@@ -9,6 +9,7 @@ add_library(hfdib_solvers
   amr/CompositeFluid.cc
   amr/FixedSphereCase.cc
   amr/AdaptiveRun.cc
+  amr/Regrid.cc
   coupling/ImmersedBoundary.cc
   coupling/StaticWalls.cc
   coupling/CoupledSystem.cc

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "engine/AmrOutput.h"
@@ -12,6 +13,7 @@
 #include "engine/Version.h"
 #include "solvers/RunOutput.h"
 #include "solvers/amr/CompositeFluid.h"
+#include "solvers/amr/Regrid.h"
 #include "solvers/fluid/ParallelOps.h"
 
 namespace hfdib {
@@ -31,6 +33,12 @@ void declareRefinementParameters(ParameterSet& p) {
                 "Low corner of a box kept at the finest level (none while box_hi <= box_lo).");
   p.declareVec3("refinement.box_hi", {0, 0, 0}, -1e6, 1e6, "m",
                 "High corner of the finest-level box.");
+  p.declareReal("refinement.vorticity", 0, 0, 1e12, "1/s",
+                "Keep the cells where |curl u| exceeds this at the finest level, following the "
+                "flow: the grid is rebuilt every refinement.regrid_every steps and the state "
+                "moved onto it (conservatively, then projected). 0: off.");
+  p.declareInt("refinement.regrid_every", 10, 1, 1000000, "steps",
+               "Steps between regrids when refinement.vorticity > 0.");
 }
 
 bool adaptiveRequested(const ParameterSet& params) {
@@ -50,10 +58,11 @@ AmrHierarchy::Criterion criterionFromParameters(const ParameterSet& params, cons
       wall[f] = fc.faces[f].type == BoundaryType::Wall || fc.faces[f].type == BoundaryType::Inlet;
       anyWall = anyWall || wall[f];
     }
-  if (!box && !anyWall)
+  if (!box && !anyWall && params.getReal("refinement.vorticity") <= 0)
     throw InputError(fmt::format(
         "refinement.levels = {} but nothing is refined: set refinement.walls = true (with "
-        "no-slip walls or inlets in the box) or a refinement.box_lo < refinement.box_hi",
+        "no-slip walls or inlets in the box), a refinement.box_lo < refinement.box_hi or "
+        "refinement.vorticity > 0",
         params.getInt("refinement.levels")));
   const std::array<double, 3> L{fc.cells[0] * h, fc.cells[1] * h, fc.cells[2] * h};
   auto wallDistance = [=](const std::array<double, 3>& x) {
@@ -195,14 +204,30 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
   const int levels = int(params.getInt("refinement.levels"));
   logger().info("HFDIB-VDB {} | case {} | adaptive grid, {} levels", HFDIB_VERSION,
                 options.caseSource, levels);
-  auto hier = AmrHierarchy::build(fc.cells, {fc.periodic(0), fc.periodic(1), fc.periodic(2)},
-                                  fc.voxelSize, levels, criterionFromParameters(params, fc));
+  const std::array<bool, 3> periodic{fc.periodic(0), fc.periodic(1), fc.periodic(2)};
+  const auto staticCriterion = criterionFromParameters(params, fc);
+  auto hier = AmrHierarchy::build(fc.cells, periodic, fc.voxelSize, levels, staticCriterion);
   auto grid = std::make_shared<CompositeGrid>(hier, types(fc));
-  CompositeFluid fluid(grid, settingsFromCase(fc));
+  auto fluidPtr = std::make_unique<CompositeFluid>(grid, settingsFromCase(fc));
   logGrid(*hier, *grid, fc);
   RunSummary summary;
   summary.fluidCells = hier->leafCount();
-  setInitialField(fluid, fc);
+  setInitialField(*fluidPtr, fc);
+  const double vorticity = params.getReal("refinement.vorticity");
+  const long regridEvery = params.getInt("refinement.regrid_every");
+  double regridSeconds = 0;
+  int regrids = 0;
+  // Rebuilds the grid on the static criteria and the current vorticity, and moves the state.
+  auto regrid = [&]() {
+    const auto t0 = std::chrono::steady_clock::now();
+    fluidPtr = regridOnVorticity(*fluidPtr, staticCriterion, vorticity, types(fc),
+                                 settingsFromCase(fc));
+    const auto h = fluidPtr->grid().hierarchyPtr();
+    hier = h;
+    regridSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++regrids;
+    logger().debug("regrid at step {}: {} leaves", fluidPtr->steps(), h->leafCount());
+  };
   if (options.dryRun) {
     logger().info("dry run: case is valid");
     return summary;
@@ -212,15 +237,17 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
   if (oc.xdmf) logger().info("adaptive runs write VDB snapshots only (output.xdmf is ignored)");
   CsvSeries series(dir + "/series.csv",
                    {"step", "time", "dt", "cfl", "kinetic_energy", "max_divergence_h_over_U",
-                    "pressure_iterations", "momentum_iterations"});
+                    "pressure_iterations", "momentum_iterations", "leaves"});
   int snapshot = 0;
   ProgressReporter progress(tc.endTime);
   const double h = fc.voxelSize;
   double nextSnapshot = oc.fieldsInterval > 0 ? oc.fieldsInterval : 1e300;
   std::string lastGood = "none";
-  Vec3d m = maxSpeeds(fluid);
-  while (!(tc.maxSteps > 0 && fluid.steps() >= tc.maxSteps) &&
-         tc.endTime - fluid.time() > 1e-12 * std::max(1.0, tc.endTime)) {
+  Vec3d m = maxSpeeds(*fluidPtr);
+  while (!(tc.maxSteps > 0 && fluidPtr->steps() >= tc.maxSteps) &&
+         tc.endTime - fluidPtr->time() > 1e-12 * std::max(1.0, tc.endTime)) {
+    if (vorticity > 0 && fluidPtr->steps() > 0 && fluidPtr->steps() % regridEvery == 0) regrid();
+    CompositeFluid& fluid = *fluidPtr;
     const double U = detail::referenceSpeed(fc, m);
     const double dt = timeStep(tc, fc, m, tc.endTime - fluid.time());
     std::array<std::vector<double>, 3> before;
@@ -239,7 +266,7 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
       series.append({double(fluid.steps()), fluid.time(), dt, cfl,
                      kineticEnergy(fluid, fc.density), div,
                      double(fluid.lastPressureIterations()),
-                     double(fluid.lastMomentumIterations())});
+                     double(fluid.lastMomentumIterations()), double(hier->leafCount())});
     if (fluid.steps() % oc.progressEvery == 0)
       progress.report(fluid.steps(), fluid.time(), dt, cfl, div, fluid.lastPressureIterations());
     if (fluid.time() >= nextSnapshot - 1e-12 * nextSnapshot) {
@@ -259,10 +286,16 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
       }
     }
   }
+  const CompositeFluid& fluid = *fluidPtr;
   lastGood = writeFields(fluid, fc, dir, snapshot);
   summary.steps = fluid.steps();
   summary.time = fluid.time();
   summary.wallSeconds = progress.wallSeconds();
+  if (regrids > 0)
+    logger().info("{} regrids (every {} steps on |curl u| > {:.4g} 1/s), {:.2f} s: {:.1f} % of "
+                  "the run; {} leaves at the end",
+                  regrids, regridEvery, vorticity, regridSeconds,
+                  100 * regridSeconds / std::max(1e-9, summary.wallSeconds), hier->leafCount());
   logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s ({:.3f} us per leaf per step); "
                 "fields in {}",
                 summary.steps, summary.time, summary.wallSeconds,

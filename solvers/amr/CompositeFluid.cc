@@ -404,6 +404,18 @@ void CompositeFluid::step(double dt) {
   ++steps_;
 }
 
+std::vector<double> CompositeFluid::vorticityMagnitude() const {
+  std::array<std::array<std::vector<double>, 3>, 3> g;  // g[component][axis]
+  for (int a = 0; a < 3; ++a) centredGradient(u_[a], g[a]);
+  std::vector<double> w(grid_->cellCount());
+  forEachIndex(w.size(), [&](size_t c) {
+    const double wx = g[2][1][c] - g[1][2][c], wy = g[0][2][c] - g[2][0][c],
+                 wz = g[1][0][c] - g[0][1][c];
+    w[c] = std::sqrt(wx * wx + wy * wy + wz * wz);
+  });
+  return w;
+}
+
 double CompositeFluid::maxDivergence() const {
   std::vector<double> div;
   grid_->divergence(uf_, div);

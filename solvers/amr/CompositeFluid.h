@@ -72,6 +72,9 @@ class CompositeFluid {
   void regridFrom(const CompositeFluid& old);
   void step(double dt);
 
+  /// |curl u| per leaf (1/s), from the centred gradients (zero-gradient at box faces).
+  std::vector<double> vorticityMagnitude() const;
+
   double time() const { return time_; }
   int steps() const { return steps_; }
   /// max over leaves of |D u_f| / V (1/s): the face field's divergence after the last step.

@@ -89,8 +89,9 @@ void CompositeGrid::collectFaces(const std::array<BoundaryType, 6>& boundary) {
   faces_.assign(offset[n], CompositeFace());
   tbb::parallel_for(size_t(0), n, [&](size_t c) {
     size_t k = offset[c];
+    CompositeFace f;  // faceOnSide writes f even when c does not record the face
     for (int side = 0; side < 6; ++side)
-      if (faceOnSide(c, side / 2, side % 2, boundary, faces_[k])) ++k;
+      if (faceOnSide(c, side / 2, side % 2, boundary, f)) faces_[k++] = f;
   });
   for (size_t i = 0; i < faces_.size(); ++i) {
     const CompositeFace& f = faces_[i];

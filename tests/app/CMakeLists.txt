@@ -199,3 +199,4 @@ hfdib_app_test(adaptive_not_divisible 2 "domain.cells = \\[18, 16, 8\\]: with re
 hfdib_app_test(adaptive_nothing_refined 2 "refinement.levels = 2 but nothing is refined" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=2)
 hfdib_app_test(adaptive_coupled_refused 2 "the adaptive grid runs fluid cases only" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2)
 hfdib_app_test(adaptive_levels_range 2 "key 'refinement.levels' = 7 is out of range; allowed: \\[1, 6\\]" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=7)
+hfdib_app_test(adaptive_vorticity_regrid 0 "[0-9]+ regrids \\(every 5 steps on \\|curl u\\| > 2 1/s\\)" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=3 --set refinement.vorticity=2 --set refinement.regrid_every=5 --set domain.cells=[16,16,8])

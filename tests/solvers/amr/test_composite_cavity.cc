@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "solvers/amr/CompositeFluid.h"
+#include "solvers/amr/Regrid.h"
 #include "tests/support/ValidationSummary.h"
 
 using namespace hfdib;
@@ -55,13 +56,15 @@ struct CavityResult {
   std::vector<size_t> perLevel;
 };
 
-CavityResult cavity(int n, int levels, double bandCells) {
+/// vorticity > 0: regrid every regridEvery steps on |curl u| > vorticity as well (Regrid.h).
+CavityResult cavity(int n, int levels, double bandCells, double vorticity = 0,
+                    int regridEvery = 20) {
   const double h = 1.0 / n;
   auto wallDistance = [](const std::array<double, 3>& x) {
     return std::min(std::min(x[0], 1 - x[0]), std::min(x[1], 1 - x[1]));
   };
-  auto hier = AmrHierarchy::build({n, n, 8}, {false, false, true}, h, levels,
-                                  surfaceBandCriterion(wallDistance, h, bandCells * h));
+  const auto walls = surfaceBandCriterion(wallDistance, h, bandCells * h);
+  auto hier = AmrHierarchy::build({n, n, 8}, {false, false, true}, h, levels, walls);
   CompositeFluidSettings s;
   for (int f = 0; f < 4; ++f) s.faces[f].type = BoundaryType::Wall;
   s.faces[3].velocity = {1, 0, 0};  // the lid, y = 1
@@ -71,11 +74,17 @@ CavityResult cavity(int n, int levels, double bandCells) {
   s.momentumTolerance = 1e-9;
   std::array<BoundaryType, 6> t;
   for (int f = 0; f < 6; ++f) t[f] = s.faces[f].type;
-  CompositeFluid fluid(std::make_shared<CompositeGrid>(hier, t), s);
+  auto fluidPtr = std::make_unique<CompositeFluid>(std::make_shared<CompositeGrid>(hier, t), s);
   const double dt = 0.4 * h;  // Courant 0.4 on the lid
   const int steps = int(30.0 / dt);  // t = 30: steady to 1e-4 (the MAC cavity runs to 40)
   const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < steps; ++k) fluid.step(dt);
+  for (int k = 0; k < steps; ++k) {
+    if (vorticity > 0 && k > 0 && k % regridEvery == 0)
+      fluidPtr = regridOnVorticity(*fluidPtr, walls, vorticity, t, s);
+    fluidPtr->step(dt);
+  }
+  const CompositeFluid& fluid = *fluidPtr;
+  hier = fluid.grid().hierarchyPtr();
   CavityResult r;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Centre-line profiles: the leaves on either side of x = 0.5 (y = 0.5), averaged at equal
@@ -130,4 +139,22 @@ TEST(CompositeCavity, Re100NearWallRefinement) {
                          0, 0.01, "1", adaptive.maxU < 0.01);
   test::recordValidation("amr_cavity_re100_walls", "max_dev_v_centreline_over_U", adaptive.maxV,
                          0, 0.01, "1", adaptive.maxV < 0.01);
+}
+
+TEST(CompositeCavity, Re100VorticityRegrid) {
+  // 3 levels (core at 16 cells across: 0.011 off Ghia with the wall band alone), the band of 4
+  // cells at the walls, and the cells where |curl u| > 2 U/L kept fine, regridded every 20
+  // steps as the vortex forms.
+  const CavityResult r = cavity(64, 3, 4, 2.0, 20);
+  std::printf("composite 64, 3 levels, wall band 4 + |curl u| > 2: max |u - Ghia| %.4f, "
+              "|v - Ghia| %.4f (%zu leaves at the end:", r.maxU, r.maxV, r.cells);
+  for (size_t p : r.perLevel) std::printf(" %zu", p);
+  std::printf("; %.1f s); max div %.2e\n", r.seconds, r.divergence);
+  EXPECT_LT(r.maxU, 0.01);
+  EXPECT_LT(r.maxV, 0.01);
+  EXPECT_LT(r.divergence, 1e-6);
+  test::recordValidation("amr_cavity_re100_vorticity_regrid", "max_dev_u_centreline_over_U",
+                         r.maxU, 0, 0.01, "1", r.maxU < 0.01);
+  test::recordValidation("amr_cavity_re100_vorticity_regrid", "max_dev_v_centreline_over_U",
+                         r.maxV, 0, 0.01, "1", r.maxV < 0.01);
 }
