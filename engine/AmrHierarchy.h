@@ -94,6 +94,24 @@ class AmrHierarchy {
   std::vector<std::vector<Coord3>> refined_;  // per level, the refined cells (sorted)
 };
 
+/// Combines the values v (one per leaf of `h`) over cell c of level l of another hierarchy of the
+/// same box: the leaf's value when c is a leaf of h, combine(the 8 children's results) when h
+/// refines c, the value of the coarser leaf of h holding c otherwise. combine: mean (a
+/// conservative transfer), max (a criterion).
+template <typename Combine>
+double combineOverCell(const AmrHierarchy& h, const std::vector<double>& v, int l,
+                       const Coord3& c, Combine&& combine) {
+  const int64_t k = h.lookup(l, c);
+  if (k >= 0) return v[k];
+  if (k == AmrHierarchy::kRefined) {
+    std::array<double, 8> children;
+    for (int d = 0; d < 8; ++d)
+      children[d] = combineOverCell(h, v, l - 1, AmrHierarchy::child(c, d), combine);
+    return combine(children);
+  }
+  return v[h.leafAtFinestCell({c[0] << l, c[1] << l, c[2] << l})];
+}
+
 /// The criterion "refine a cell whose region may hold a point within `band` (m) of a surface":
 /// with a 1-Lipschitz distance d (e.g. the minimum over bodies of |signed distance|, or any lower
 /// bound of it), a cell of edge s centred at x can only hold such a point when

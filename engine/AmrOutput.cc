@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 #include <openvdb/openvdb.h>
 
-#include "engine/Errors.h"
+#include "engine/VdbFile.h"
 
 namespace hfdib {
 
@@ -55,15 +55,7 @@ void writeAmrVdb(const std::string& path, const AmrHierarchy& h,
     for (auto& g : sg) grids.push_back(g);
     for (auto& g : vg) grids.push_back(g);
   }
-  const std::string tmp = path + ".tmp";
-  try {
-    openvdb::io::File file(tmp);
-    file.write(grids);
-    file.close();
-  } catch (const openvdb::Exception& e) {
-    throw IoError(fmt::format("cannot write VDB file '{}': {}", path, e.what()));
-  }
-  commitFile(tmp, path);
+  writeVdbFileAtomic(path, grids);
 }
 
 }  // namespace hfdib

@@ -1,9 +1,11 @@
-// OpenVDB export of solver fields (the only translation unit of the engine that writes VDB grids).
+// OpenVDB export of solver fields on a BlockTopology, and the atomic VDB file writer that every
+// VDB output shares (engine/VdbFile.h).
 #include <fmt/format.h>
 #include <openvdb/openvdb.h>
 
 #include "engine/Errors.h"
 #include "engine/Output.h"
+#include "engine/VdbFile.h"
 
 namespace hfdib {
 namespace {
@@ -61,13 +63,18 @@ void writeVdb(const std::string& path, const BlockTopology& topo,
     g->setGridClass(openvdb::GRID_FOG_VOLUME);
     grids.push_back(g);
   }
+  writeVdbFileAtomic(path, grids);
+}
+
+void writeVdbFileAtomic(const std::string& path, const openvdb::GridPtrVec& grids,
+                        const openvdb::MetaMap& meta, const std::string& what) {
   const std::string tmp = path + ".tmp";
   try {
     openvdb::io::File file(tmp);
-    file.write(grids);
+    file.write(grids, meta);
     file.close();
   } catch (const openvdb::Exception& e) {
-    throw IoError(fmt::format("cannot write VDB file '{}': {}", path, e.what()));
+    throw IoError(fmt::format("cannot write {} '{}': {}", what, path, e.what()));
   }
   commitFile(tmp, path);
 }

@@ -19,6 +19,7 @@
 
 #include "engine/Errors.h"
 #include "engine/Output.h"
+#include "engine/VdbFile.h"
 #include "geometry/BandSampling.h"
 #include "geometry/VdbAccess.h"
 
@@ -280,15 +281,7 @@ void writeSceneVdb(const std::string& path, const SceneFrame& frame, const Scene
   meta.insertMeta("body_count", openvdb::Int64Metadata(int64_t(frame.bodies.size())));
   meta.insertMeta("velocity_unit", openvdb::StringMetadata("length_unit_m per second"));
   meta.insertMeta("creator", openvdb::StringMetadata("HFDIB-VDB writeSceneVdb"));
-  const std::string tmp = path + ".tmp";
-  try {
-    openvdb::io::File file(tmp);
-    file.write(grids, meta);
-    file.close();
-  } catch (const openvdb::Exception& e) {
-    throw IoError(fmt::format("cannot write scene '{}': {}", path, e.what()));
-  }
-  commitFile(tmp, path);
+  writeVdbFileAtomic(path, grids, meta, "scene");
 }
 
 }  // namespace hfdib

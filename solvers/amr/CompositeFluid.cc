@@ -107,11 +107,9 @@ void CompositeFluid::interpolateToFaces(const std::array<std::vector<double>, 3>
   });
 }
 
-void CompositeFluid::centredGradient(const std::vector<double>& p,
+void CompositeFluid::centredGradient(const std::vector<double>& p, const std::vector<double>& gf,
                                      std::array<std::vector<double>, 3>& g) const {
   for (int a = 0; a < 3; ++a) g[a].assign(grid_->cellCount(), 0.0);
-  std::vector<double> gf;
-  grid_->gradient(p, gf);
   // The mean of the two sides' gradients (walls: 0). A coarse leaf's side has its own area in
   // the face; each fine leaf behind a coarse face takes the gradient through its own quarter
   // (subFaceGradient: the shared face's gradient is consistent at the coarse centre's line, not
@@ -273,7 +271,7 @@ void CompositeFluid::project(std::vector<double>& ufStar, double dt, std::vector
   grid_->gradient(phi, gphi);
   forEachIndex(ufStar.size(), [&](size_t i) { ufStar[i] -= dt * gphi[i]; });
   std::array<std::vector<double>, 3> gc;
-  centredGradient(phi, gc);
+  centredGradient(phi, gphi, gc);
   for (int a = 0; a < 3; ++a)
     forEachIndex(u_[a].size(), [&](size_t c) { u_[a][c] -= dt * gc[a][c]; });
 }
@@ -291,15 +289,11 @@ namespace {
 
 /// Volume average of the old field over the region of cell c of level l.
 double averageOver(const AmrHierarchy& old, const std::vector<double>& v, int l, const Coord3& c) {
-  const int64_t k = old.lookup(l, c);
-  if (k >= 0) return v[k];
-  if (k == AmrHierarchy::kRefined) {
+  return combineOverCell(old, v, l, c, [](const std::array<double, 8>& x) {
     double s = 0;
-    for (int d = 0; d < 8; ++d) s += averageOver(old, v, l - 1, AmrHierarchy::child(c, d));
+    for (double y : x) s += y;
     return s / 8;
-  }
-  const int64_t up = old.leafAtFinestCell({c[0] << l, c[1] << l, c[2] << l});  // coarser old
-  return v[up];
+  });
 }
 
 }  // namespace
@@ -341,7 +335,7 @@ void CompositeFluid::step(double dt) {
   std::vector<double> gf;
   grid_->gradient(p_, gf);
   std::array<std::vector<double>, 3> gc;
-  centredGradient(p_, gc);
+  centredGradient(p_, gf, gc);
   buildViscous(dt);
   std::array<std::vector<double>, 3> uStar;
   momentumIterations_ = 0;
@@ -406,7 +400,11 @@ void CompositeFluid::step(double dt) {
 
 std::vector<double> CompositeFluid::vorticityMagnitude() const {
   std::array<std::array<std::vector<double>, 3>, 3> g;  // g[component][axis]
-  for (int a = 0; a < 3; ++a) centredGradient(u_[a], g[a]);
+  std::vector<double> gf;
+  for (int a = 0; a < 3; ++a) {
+    grid_->gradient(u_[a], gf);
+    centredGradient(u_[a], gf, g[a]);
+  }
   std::vector<double> w(grid_->cellCount());
   forEachIndex(w.size(), [&](size_t c) {
     const double wx = g[2][1][c] - g[1][2][c], wy = g[0][2][c] - g[2][0][c],

@@ -84,7 +84,9 @@ class CompositeFluid {
 
  private:
   void interpolateToFaces(const std::array<std::vector<double>, 3>& u, std::vector<double>& uf) const;
-  void centredGradient(const std::vector<double>& p, std::array<std::vector<double>, 3>& g) const;
+  /// G_c p, with gf = grid().gradient(p) (the face gradient the caller already has).
+  void centredGradient(const std::vector<double>& p, const std::vector<double>& gf,
+                       std::array<std::vector<double>, 3>& g) const;
   void advection(std::array<std::vector<double>, 3>& n) const;
   enum class Advection { Central, Upwind, VanLeer };
   double farUpwind(size_t leaf, int axis, bool upIsLo, const std::vector<double>& v,

@@ -48,7 +48,6 @@ CompositeMultigrid::CompositeMultigrid(std::shared_ptr<const AmrHierarchy> hier,
     throw InputError(fmt::format("composite multigrid: sweeps = {} (at least 1: the first sweep "
                                  "starts each V-cycle from zero)",
                                  options_.sweeps));
-  op_ = a;
   while (true) {
     auto level = std::make_unique<Level>();
     const size_t n = size_t(a.rows());
@@ -102,7 +101,7 @@ CompositeMultigrid::CompositeMultigrid(std::shared_ptr<const AmrHierarchy> hier,
 }
 
 void CompositeMultigrid::setOperator(CompositeGrid::Matrix a) {
-  if (a.rows() != op_.rows() || a.cols() != op_.cols())
+  if (a.rows() != levels_[0]->a.rows() || a.cols() != levels_[0]->a.cols())
     throw InputError("composite multigrid: setOperator with a different size");
   op_ = std::move(a);
 }
@@ -146,7 +145,7 @@ void CompositeMultigrid::vcycle(int k) {
 
 PoissonSolveStats CompositeMultigrid::solve(const std::vector<double>& bIn, std::vector<double>& x,
                                             double tolerance, int maxIterations) {
-  const CompositeGrid::Matrix& a = op_;
+  const CompositeGrid::Matrix& a = op_.rows() ? op_ : levels_[0]->a;
   const size_t n = bIn.size();
   x.resize(n, 0.0);
   std::vector<double> b = bIn, r(n), z(n), p(n), q(n);

@@ -59,7 +59,7 @@ class CompositeMultigrid {
 
   CompositeMultigridOptions options_;
   std::vector<std::unique_ptr<Level>> levels_;
-  CompositeGrid::Matrix op_;  // the operator of solve(); levels_[0]->a unless setOperator
+  CompositeGrid::Matrix op_;  // set by setOperator; empty: solve() uses levels_[0]->a
   std::unique_ptr<CoarseSolver> coarse_;
   bool singular_ = false;
 };

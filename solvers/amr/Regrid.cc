@@ -5,15 +5,9 @@
 namespace hfdib {
 
 double maxOverCell(const AmrHierarchy& old, const std::vector<double>& v, int l, const Coord3& c) {
-  const int64_t k = old.lookup(l, c);
-  if (k >= 0) return v[k];
-  if (k == AmrHierarchy::kRefined) {
-    double m = 0;
-    for (int d = 0; d < 8; ++d)
-      m = std::max(m, maxOverCell(old, v, l - 1, AmrHierarchy::child(c, d)));
-    return m;
-  }
-  return v[old.leafAtFinestCell({c[0] << l, c[1] << l, c[2] << l})];  // inside a coarser leaf
+  return combineOverCell(old, v, l, c, [](const std::array<double, 8>& x) {
+    return *std::max_element(x.begin(), x.end());
+  });
 }
 
 AmrHierarchy::Criterion withVorticity(AmrHierarchy::Criterion base, const CompositeFluid& fluid,
