@@ -8,6 +8,8 @@ add_library(hfdib_solvers
   amr/CompositeMultigrid.cc
   amr/CompositeFluid.cc
   amr/FixedSphereCase.cc
+  amr/MovingSphere.cc
+  amr/SettlingSphereCase.cc
   amr/AdaptiveRun.cc
   amr/Regrid.cc
   coupling/ImmersedBoundary.cc

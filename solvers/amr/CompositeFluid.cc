@@ -63,6 +63,7 @@ CompositeFluid::CompositeFluid(std::shared_ptr<const CompositeGrid> grid,
     u_[a].assign(n, 0.0);
     nPrev_[a].assign(n, 0.0);
     wallRhs_[a].assign(n, 0.0);
+    carry_[a].assign(n, 0.0);
   }
   p_.assign(n, 0.0);
   uf_.assign(grid_->faces().size(), 0.0);
@@ -276,6 +277,33 @@ void CompositeFluid::project(std::vector<double>& ufStar, double dt, std::vector
     forEachIndex(u_[a].size(), [&](size_t c) { u_[a][c] -= dt * gc[a][c]; });
 }
 
+void CompositeFluid::applyForcing(std::array<std::vector<double>, 3>& uStar, double dt) {
+  const auto& vol = grid_->volumes();
+  forcingRate_ = {0, 0, 0};
+  // The carried source of the last step acted on its leaves in the predictor.
+  for (const int64_t c : carriedLeaves_)
+    for (int a = 0; a < 3; ++a) forcingRate_[a] += vol[c] * carry_[a][c];
+  forcedRate_.assign(forcedLeaves_.size(), Vec3d{0, 0, 0});
+  std::vector<Vec3d> next(forcedLeaves_.size());
+  for (size_t k = 0; k < forcedLeaves_.size(); ++k) {
+    const int64_t c = forcedLeaves_[k];
+    for (int a = 0; a < 3; ++a) {
+      const double du = forcedLambda_[k] * (forcedTarget_[k][a] - uStar[a][c]);
+      uStar[a][c] += du;
+      forcedRate_[k][a] = vol[c] * (carry_[a][c] + du / dt);
+      forcingRate_[a] += vol[c] * du / dt;
+      next[k][a] = forcedLambda_[k] * (carry_[a][c] + du / dt);
+    }
+  }
+  for (const int64_t c : carriedLeaves_)
+    for (int a = 0; a < 3; ++a) carry_[a][c] = 0;
+  carriedLeaves_.clear();
+  if (!s_.carryForcing) return;
+  for (size_t k = 0; k < forcedLeaves_.size(); ++k)
+    for (int a = 0; a < 3; ++a) carry_[a][forcedLeaves_[k]] = next[k][a];
+  carriedLeaves_ = forcedLeaves_;
+}
+
 void CompositeFluid::setForcing(std::vector<int64_t> leaves, std::vector<double> lambda,
                                 std::vector<Vec3d> target) {
   if (leaves.size() != lambda.size() || leaves.size() != target.size())
@@ -311,6 +339,18 @@ void CompositeFluid::regridFrom(const CompositeFluid& old) {
     for (int a = 0; a < 3; ++a) u_[a][c] = averageOver(from, old.u_[a], lf.level, lf.cell);
     p_[c] = averageOver(from, old.p_, lf.level, lf.cell);
   });
+  // The carried forcing moves with the leaves that exist in both grids (the fine band around a
+  // body is level 0 in both); elsewhere it restarts.
+  for (const int64_t c : carriedLeaves_)
+    for (int a = 0; a < 3; ++a) carry_[a][c] = 0;
+  carriedLeaves_.clear();
+  for (const int64_t c : old.carriedLeaves_) {
+    const AmrLeaf& lf = from.leaf(size_t(c));
+    const int64_t k = to.lookup(lf.level, lf.cell);
+    if (k < 0) continue;
+    for (int a = 0; a < 3; ++a) carry_[a][k] = old.carry_[a][c];
+    carriedLeaves_.push_back(k);
+  }
   time_ = old.time_;
   steps_ = old.steps_;
   haveHistory_ = false;
@@ -346,7 +386,7 @@ void CompositeFluid::step(double dt) {
     forEachIndex(n, [&](size_t c) {
       const double nab = alpha * adv[a][c] - beta * nPrev_[a][c];
       rhs[c] = vol[c] / dt * u_[a][c] - 0.5 * nu * au[c] + nu * wallRhs_[a][c] +
-               vol[c] * (g - gc[a][c] - nab);
+               vol[c] * (g - gc[a][c] - nab + carry_[a][c]);
     });
     uStar[a] = u_[a];
     const auto st = momentumSolver_->solve(rhs, uStar[a], s_.momentumTolerance, s_.maxIterations);
@@ -358,15 +398,7 @@ void CompositeFluid::step(double dt) {
     momentumIterations_ += st.iterations;
   }
   nPrev_ = std::move(adv);
-  forcingRate_ = {0, 0, 0};
-  for (size_t k = 0; k < forcedLeaves_.size(); ++k) {
-    const int64_t c = forcedLeaves_[k];
-    for (int a = 0; a < 3; ++a) {
-      const double du = forcedLambda_[k] * (forcedTarget_[k][a] - uStar[a][c]);
-      uStar[a][c] += du;
-      forcingRate_[a] += vol[c] * du / dt;
-    }
-  }
+  applyForcing(uStar, dt);
   // 3. Face velocities of u* with the centred old pressure gradient exchanged for the face one,
   //    then the exact projection of the faces and the approximate one of the centres.
   std::array<std::vector<double>, 3> back;

@@ -37,6 +37,10 @@ struct CompositeFluidSettings {
   /// (first order) or "van_leer" (MUSCL with the van Leer limiter from the upwind leaf and the
   /// one behind it; first order where there is none behind it: a box face).
   std::string advection = "van_leer";
+  /// Carry each forced leaf's forcing into the next step's viscous predictor (as the uniform
+  /// solver's ImmersedBoundary::addSource): without it the implicit viscous solve lets the body's
+  /// velocity relax towards the fluid's during the step, a slip that grows with nu dt / h^2.
+  bool carryForcing = true;
   double pressureTolerance = 1e-9;
   double momentumTolerance = 1e-10;
   int maxIterations = 300;
@@ -54,13 +58,22 @@ class CompositeFluid {
   const std::vector<double>& pressure() const { return p_; }
   const CompositeGrid& grid() const { return *grid_; }
 
-  /// Direct forcing towards a target velocity in the leaves a body covers (fixed bodies): after
-  /// the viscous predictor, u* <- u* + lambda (U - u*) on the listed leaves, lambda the solid
-  /// fraction of the leaf. forcingRate() is then sum V lambda (U - u*) / dt (m^4/s^2): the
-  /// momentum the forcing gives the fluid per unit density and time, minus the body's load.
+  /// Direct forcing towards a target velocity in the leaves a body covers: after the viscous
+  /// predictor, u* <- u* + lambda (U - u*) on the listed leaves, lambda the solid fraction of
+  /// the leaf. With carryForcing, the predictor's right-hand side also has V s, s the carried
+  /// source of the previous step: s' = lambda (s + lambda (U - u*) / dt) on each forced leaf
+  /// (the weight-times-total-forcing rule of the uniform solver, so that at a steady state the
+  /// solid leaves meet U within the implicit solve itself). Call before each step (the leaves
+  /// may change as a body moves). forcingRate() is the momentum the forcing gives the fluid per
+  /// unit density and time, sum V (s + lambda (U - u*) / dt) over the carried and the forced
+  /// leaves (m^4/s^2): minus the bodies' load.
   void setForcing(std::vector<int64_t> leaves, std::vector<double> lambda,
                   std::vector<Vec3d> target);
   const Vec3d& forcingRate() const { return forcingRate_; }
+  /// The same per forced leaf, in the order given to setForcing (V (s + lambda (U - u*) / dt)):
+  /// for a moving body's torque. It leaves out the carried source of leaves no longer forced
+  /// (in forcingRate()), a thin shell the body has just left.
+  const std::vector<Vec3d>& forcingPerLeaf() const { return forcedRate_; }
 
   /// Face velocities from the centred ones, projected; the centred ones corrected.
   void projectInitial();
@@ -83,6 +96,8 @@ class CompositeFluid {
   int lastMomentumIterations() const { return momentumIterations_; }
 
  private:
+  /// The direct forcing of the listed leaves on u* (setForcing), with the carried source.
+  void applyForcing(std::array<std::vector<double>, 3>& uStar, double dt);
   void interpolateToFaces(const std::array<std::vector<double>, 3>& u, std::vector<double>& uf) const;
   /// G_c p, with gf = grid().gradient(p) (the face gradient the caller already has).
   void centredGradient(const std::vector<double>& p, const std::vector<double>& gf,
@@ -112,6 +127,9 @@ class CompositeFluid {
   std::vector<int64_t> forcedLeaves_;
   std::vector<double> forcedLambda_;
   std::vector<Vec3d> forcedTarget_;
+  std::vector<Vec3d> forcedRate_;
+  std::array<std::vector<double>, 3> carry_;  // s per leaf (m/s^2), non-zero on carriedLeaves_
+  std::vector<int64_t> carriedLeaves_;
   Vec3d forcingRate_{0, 0, 0};
   double time_ = 0, dtPrev_ = 0;
   int steps_ = 0, pressureIterations_ = 0, momentumIterations_ = 0;

@@ -298,77 +298,108 @@ void ImmersedBoundary::addSource(FaceField& rhs, double dt) {
   }
 }
 
-void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<ImmersedBody>& bodies) {
+void ImmersedBoundary::scatterSources(bool set) {
+  // The faces of the carried sources are unique across bodies (each face has one owner,
+  // assignSharedFaces), so the bodies scatter in parallel without collisions.
+  for (int a = 0; a < 3; ++a)
+    if (sourceOwner_[a].size() != sourceField_[a].size())
+      sourceOwner_[a].assign(sourceField_[a].size(), -1);
+  tbb::parallel_for(size_t(0), sources_.size(), [&](size_t b) {
+    for (int a = 0; a < 3; ++a)
+      for (const SourceFace& f : sources_[b][a]) {
+        sourceField_[a][f.face] = set ? f.value : 0.0;
+        sourceOwner_[a][f.face] = set ? static_cast<int>(b) : -1;
+      }
+  });
+}
+
+HydroLoad ImmersedBoundary::forceBody(FaceField& u, double dt, size_t b,
+                                      const std::array<std::vector<double>, 3>& target,
+                                      bool haveSource,
+                                      std::array<std::vector<SourceFace>, 3>& next,
+                                      std::array<double, 6>& inside) const {
   const double h = mac_.voxelSize(), h3 = h * h * h;
+  ForcingSums total;
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+  for (int a = 0; a < 3; ++a) {
+    const std::vector<CoveredFace>& faces = covers_[b].faces[a];
+    std::vector<double>& ua = u[a];
+    std::vector<SourceFace>& out = next[a];
+    out.resize(faces.size());
+    const ForcingSums sums = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<size_t>(0, faces.size(), 1024), ForcingSums{},
+        [&](const tbb::blocked_range<size_t>& range, ForcingSums acc) {
+          for (size_t f = range.begin(); f != range.end(); ++f) {
+            const CoveredFace& cf = faces[f];
+            const Vec3 r(cf.r[0], cf.r[1], cf.r[2]);
+            const double du = cf.weight * (target[a][f] - ua[cf.face]);
+            ua[cf.face] += du;
+            const double m = cf.lambda * ua[cf.face];
+            // This body's own carried-over source at the face (a face that changed owner
+            // carries nothing over: a source fed into two bodies would grow).
+            const double carried =
+                haveSource && sourceOwner_[a][cf.face] == static_cast<int>(b)
+                    ? sourceField_[a][cf.face]
+                    : 0.0;
+            // This face's total forcing density (carried-over source + correction), kept
+            // times its weight for the next step.
+            const double fTotal = carried + du / dt;
+            out[f] = SourceFace{cf.face, cf.weight * fTotal, {cf.r[0], cf.r[1], cf.r[2]}};
+            // e_a components and the arms r x e_a.
+            const Vec3 ea = Vec3::Unit(a), arm = r.cross(ea);
+            for (int k = 0; k < 3; ++k) {
+              acc.v[k] += du * ea[k];
+              acc.v[3 + k] += du * arm[k];
+              acc.v[6 + k] += m * ea[k];
+              acc.v[9 + k] += m * arm[k];
+              acc.v[12 + k] += du * r[k];
+            }
+          }
+          return acc;
+        },
+        [](ForcingSums x, const ForcingSums& y) { return x += y; });
+    total += sums;
+    for (int k = 0; k < 3; ++k) moment(k, a) = sums.v[12 + k];
+  }
+  HydroLoad load;
+  load.moment = -density_ * h3 / dt * moment;
+  for (int k = 0; k < 3; ++k) {
+    load.force[k] = -density_ * h3 * total.v[k] / dt;
+    load.torque[k] = -density_ * h3 * total.v[3 + k] / dt;
+    inside[k] = density_ * h3 * total.v[6 + k];
+    inside[3 + k] = density_ * h3 * total.v[9 + k];
+  }
+  if (haveSource) {
+    load.force += sourceLoads_[b].force;
+    load.torque += sourceLoads_[b].torque;
+    load.moment += sourceLoads_[b].moment;
+  }
+  if (havePrevious_)
+    for (int k = 0; k < 3; ++k) {
+      load.force[k] += (inside[k] - insideMomentum_[b][k]) / dt;
+      load.torque[k] += (inside[3 + k] - insideMomentum_[b][3 + k]) / dt;
+    }
+  return load;
+}
+
+void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<ImmersedBody>& bodies) {
   const bool haveSource = sourceLoads_.size() == bodies.size() && sources_.size() == bodies.size();
   loads_.assign(bodies.size(), {});
   std::vector<std::array<double, 6>> inside(bodies.size());
   std::vector<std::array<std::vector<SourceFace>, 3>> next(bodies.size());
-  for (size_t b = 0; b < bodies.size(); ++b) {
-    const ImmersedBody& body = bodies[b];
-    ForcingSums total;
-    Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
-    for (int a = 0; a < 3; ++a) {
-      const std::vector<CoveredFace>& faces = covers_[b].faces[a];
-      const std::vector<double> target = targets(u, a, body, faces);
-      std::vector<double>& ua = u[a];
-      // This body's own carried-over source by face (a face two bodies share carries one value
-      // per body; a shared sum would be fed back into both and grow).
-      const std::vector<double>* carried = haveSource ? &sourceField_[a] : nullptr;
-      if (carried)
-        for (const SourceFace& s : sources_[b][a]) sourceField_[a][s.face] = s.value;
-      std::vector<SourceFace>& out = next[b][a];
-      out.resize(faces.size());
-      const ForcingSums sums = tbb::parallel_deterministic_reduce(
-          tbb::blocked_range<size_t>(0, faces.size(), 1024), ForcingSums{},
-          [&](const tbb::blocked_range<size_t>& range, ForcingSums acc) {
-            for (size_t f = range.begin(); f != range.end(); ++f) {
-              const CoveredFace& cf = faces[f];
-              const Vec3 r(cf.r[0], cf.r[1], cf.r[2]);
-              const double du = cf.weight * (target[f] - ua[cf.face]);
-              ua[cf.face] += du;
-              const double m = cf.lambda * ua[cf.face];
-              // This face's total forcing density (carried-over source + correction), kept
-              // times its weight for the next step.
-              const double fTotal = (carried ? (*carried)[cf.face] : 0.0) + du / dt;
-              out[f] = SourceFace{cf.face, cf.weight * fTotal, {cf.r[0], cf.r[1], cf.r[2]}};
-              // e_a components and the arms r x e_a.
-              const Vec3 ea = Vec3::Unit(a), arm = r.cross(ea);
-              for (int k = 0; k < 3; ++k) {
-                acc.v[k] += du * ea[k];
-                acc.v[3 + k] += du * arm[k];
-                acc.v[6 + k] += m * ea[k];
-                acc.v[9 + k] += m * arm[k];
-                acc.v[12 + k] += du * r[k];
-              }
-            }
-            return acc;
-          },
-          [](ForcingSums x, const ForcingSums& y) { return x += y; });
-      total += sums;
-      for (int k = 0; k < 3; ++k) moment(k, a) = sums.v[12 + k];
-      if (carried)
-        for (const SourceFace& s : sources_[b][a]) sourceField_[a][s.face] = 0;
-    }
-    HydroLoad& load = loads_[b];
-    load.moment = -density_ * h3 / dt * moment;
-    for (int k = 0; k < 3; ++k) {
-      load.force[k] = -density_ * h3 * total.v[k] / dt;
-      load.torque[k] = -density_ * h3 * total.v[3 + k] / dt;
-      inside[b][k] = density_ * h3 * total.v[6 + k];
-      inside[b][3 + k] = density_ * h3 * total.v[9 + k];
-    }
-    if (haveSource) {
-      load.force += sourceLoads_[b].force;
-      load.torque += sourceLoads_[b].torque;
-      load.moment += sourceLoads_[b].moment;
-    }
-    if (havePrevious_)
-      for (int k = 0; k < 3; ++k) {
-        load.force[k] += (inside[b][k] - insideMomentum_[b][k]) / dt;
-        load.torque[k] += (inside[b][3 + k] - insideMomentum_[b][3 + k]) / dt;
-      }
-  }
+  // 1. The targets of every body from the field before any forcing of this step: no body sees
+  //    another's forcing, so the result does not depend on the order of the bodies, and the
+  //    bodies can then be forced in parallel (each owns its faces, assignSharedFaces).
+  std::vector<std::array<std::vector<double>, 3>> target(bodies.size());
+  tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) {
+    for (int a = 0; a < 3; ++a) target[b][a] = targets(u, a, bodies[b], covers_[b].faces[a]);
+  });
+  // 2. The carried-over sources by face, with their owners; 3. the forcing, bodies in parallel.
+  if (haveSource) scatterSources(true);
+  tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) {
+    loads_[b] = forceBody(u, dt, b, target[b], haveSource, next[b], inside[b]);
+  });
+  if (haveSource) scatterSources(false);
   sources_ = std::move(next);
   sourceLoads_.clear();
   insideMomentum_ = std::move(inside);

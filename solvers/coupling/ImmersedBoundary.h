@@ -156,7 +156,16 @@ class ImmersedBoundary {
     float r[3] = {0, 0, 0};
   };
   std::vector<std::array<std::vector<SourceFace>, 3>> sources_;
-  FaceField sourceField_;  ///< one body's carried-over source by face while it is forced (else 0)
+  FaceField sourceField_;  ///< the carried-over sources by face while forcing (else 0)
+  std::array<std::vector<int>, 3> sourceOwner_;  ///< per face: the body of its source, or -1
+  /// Writes (set) or clears the carried-over sources and their owners into the face fields.
+  void scatterSources(bool set);
+  /// Forces body b's faces towards its targets; returns its load, fills its next sources and
+  /// its inside momentum (linear, angular).
+  HydroLoad forceBody(FaceField& u, double dt, size_t b,
+                      const std::array<std::vector<double>, 3>& target, bool haveSource,
+                      std::array<std::vector<SourceFace>, 3>& next,
+                      std::array<double, 6>& inside) const;
   std::vector<HydroLoad> sourceLoads_;  ///< load of the carried-over source this step
   bool havePrevious_ = false;
 };

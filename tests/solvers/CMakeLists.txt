@@ -68,5 +68,11 @@ hfdib_add_test(NAME amr_adaptive_sphere LABEL validation TIMEOUT 600 FILTER "Ada
   SOURCES amr/test_adaptive_sphere.cc LIBS hfdib_solvers)
 hfdib_add_test(NAME amr_adaptive_sphere LABEL long TIMEOUT 7200 FILTER "AdaptiveSphere.Re100"
   SOURCES amr/test_adaptive_sphere.cc LIBS hfdib_solvers)
+hfdib_add_test(NAME amr_moving_sphere LABEL unit FILTER "MovingSphere.*"
+  SOURCES amr/test_moving_sphere.cc LIBS hfdib_solvers)
+hfdib_add_test(NAME amr_moving_sphere LABEL validation TIMEOUT 600 FILTER "AdaptiveSettling.E*At6*"
+  SOURCES amr/test_moving_sphere.cc LIBS hfdib_solvers)
+hfdib_add_test(NAME amr_moving_sphere LABEL long TIMEOUT 7200 FILTER "AdaptiveSettling.E4At12*"
+  SOURCES amr/test_moving_sphere.cc LIBS hfdib_solvers)
 hfdib_add_test(NAME amr_composite_cavity LABEL validation TIMEOUT 600
   SOURCES amr/test_composite_cavity.cc LIBS hfdib_solvers)

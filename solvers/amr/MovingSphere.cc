@@ -1,0 +1,133 @@
+#include "solvers/amr/MovingSphere.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <unordered_map>
+
+#include "engine/Errors.h"
+#include "solvers/amr/CompositeFluid.h"
+#include "solvers/coupling/VolumeFraction.h"
+
+namespace hfdib {
+
+namespace {
+
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+/// sum_c lambda_c V_c u_c and sum_c lambda_c V_c r_c x u_c over the forced leaves.
+void insideMomentum(const CompositeFluid& fluid, const SphereForcing& f, const Vec3d& centre,
+                    Vec3d& p, Vec3d& l) {
+  const auto& h = fluid.grid().hierarchy();
+  const auto& vol = fluid.grid().volumes();
+  const auto& u = fluid.velocity();
+  p = l = {0, 0, 0};
+  for (size_t k = 0; k < f.leaves.size(); ++k) {
+    const int64_t c = f.leaves[k];
+    const auto x = h.centre(size_t(c));
+    const Vec3d r{x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};
+    const Vec3d uc{u[0][c], u[1][c], u[2][c]};
+    const Vec3d rxu = cross(r, uc);
+    for (int a = 0; a < 3; ++a) {
+      p[a] += f.lambda[k] * vol[c] * uc[a];
+      l[a] += f.lambda[k] * vol[c] * rxu[a];
+    }
+  }
+}
+
+}  // namespace
+
+SphereForcing sphereForcing(const AmrHierarchy& h, const Vec3d& centre, double radius,
+                            const Vec3d& velocity, const Vec3d& spin) {
+  const double h0 = h.voxelSize(0);
+  // The finest cells whose centres can lie within half a diagonal of a finest cell of the
+  // surface; coarser leaves reach further, so their own distance test follows below.
+  std::array<int, 3> lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(0, int(std::floor((centre[a] - radius) / h0)) - 2);
+    hi[a] = std::min(h.cells(0)[a] - 1, int(std::floor((centre[a] + radius) / h0)) + 2);
+  }
+  SphereForcing f;
+  std::unordered_map<int64_t, bool> seen;
+  for (int i = lo[0]; i <= hi[0]; ++i)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int k = lo[2]; k <= hi[2]; ++k) {
+        const int64_t c = h.leafAtFinestCell({i, j, k});
+        if (!seen.emplace(c, true).second) continue;
+        const AmrLeaf& leaf = h.leaf(size_t(c));
+        const double s = h.voxelSize(leaf.level);
+        const auto x = h.centre(size_t(c));
+        const Vec3d r{x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};
+        const double d = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+        // Signed distance with the curvature shift of the HFDIB indicator (FixedSphereCase).
+        const double phi = d - radius + (2 / radius) * s * s / 24;
+        const double reach = 0.5 * std::sqrt(3.0) * s;
+        if (phi > reach) continue;
+        if (leaf.level > 0 && phi > -reach)
+          throw SimulationError(fmt::format(
+              "moving sphere: a leaf of level {} (cell {} {} {}) is cut by the surface of the "
+              "sphere at ({:.6g}, {:.6g}, {:.6g}) m: the body has left its fine band (regrid "
+              "more often or widen the buffer)",
+              leaf.level, leaf.cell[0], leaf.cell[1], leaf.cell[2], centre[0], centre[1],
+              centre[2]));
+        const Eigen::Vector3d n(r[0], r[1], r[2]);
+        f.leaves.push_back(c);
+        f.lambda.push_back(phi < -reach || d == 0 ? 1.0
+                                                  : coupling::planeCutFraction(n / d, phi, s));
+        const Vec3d wr = cross(spin, r);
+        f.target.push_back({velocity[0] + wr[0], velocity[1] + wr[1], velocity[2] + wr[2]});
+      }
+  return f;
+}
+
+MovingSphere::MovingSphere(Vec3d centre, double radius, double particleDensity,
+                           double fluidDensity, Vec3d gravity)
+    : x_(centre), r_(radius), rhoP_(particleDensity), rhoF_(fluidDensity), g_(gravity) {
+  if (!(radius > 0) || !(fluidDensity > 0) || !(particleDensity > fluidDensity))
+    throw InputError(fmt::format(
+        "moving sphere: radius {} m, rho_p {} and rho_f {} kg/m^3: the explicit coupling needs "
+        "radius > 0 and rho_p / rho_f > 1",
+        radius, particleDensity, fluidDensity));
+}
+
+size_t MovingSphere::applyForcing(CompositeFluid& fluid) {
+  const bool first = forcing_.leaves.empty();
+  forcing_ = sphereForcing(fluid.grid().hierarchy(), x_, r_, u_, w_);
+  if (first) insideMomentum(fluid, forcing_, x_, inside_, insideL_);
+  fluid.setForcing(forcing_.leaves, forcing_.lambda, forcing_.target);
+  return forcing_.leaves.size();
+}
+
+void MovingSphere::advance(const CompositeFluid& fluid, double dt) {
+  constexpr double kPi = 3.14159265358979323846;
+  const auto& h = fluid.grid().hierarchy();
+  const auto& f = fluid.forcingPerLeaf();
+  // The force from the total (the carried source of leaves just left included), the torque
+  // from the forced leaves.
+  const Vec3d sumF = fluid.forcingRate();
+  Vec3d sumT{0, 0, 0};
+  for (size_t k = 0; k < f.size(); ++k) {
+    const auto x = h.centre(size_t(forcing_.leaves[k]));
+    const Vec3d rxf = cross({x[0] - x_[0], x[1] - x_[1], x[2] - x_[2]}, f[k]);
+    for (int a = 0; a < 3; ++a) sumT[a] += rxf[a];
+  }
+  Vec3d p, l;
+  insideMomentum(fluid, forcing_, x_, p, l);
+  const double vol = 4.0 / 3.0 * kPi * r_ * r_ * r_, m = rhoP_ * vol;
+  const double inertia = 0.4 * m * r_ * r_;
+  for (int a = 0; a < 3; ++a) {
+    force_[a] = rhoF_ * (-sumF[a] + (p[a] - inside_[a]) / dt);
+    torque_[a] = rhoF_ * (-sumT[a] + (l[a] - insideL_[a]) / dt);
+    const double uOld = u_[a];
+    u_[a] += dt * (force_[a] + (m - rhoF_ * vol) * g_[a]) / m;
+    w_[a] += dt * torque_[a] / inertia;
+    x_[a] += 0.5 * dt * (uOld + u_[a]);
+  }
+  inside_ = p;
+  insideL_ = l;
+}
+
+}  // namespace hfdib

@@ -1,0 +1,72 @@
+#pragma once
+// A free rigid sphere on the composite (adaptive) grid: the HFDIB coupling of issue 5 carried
+// over to CompositeFluid (issue 8).
+//
+// Each step (docs/ADAPTIVE.md, "Moving bodies"):
+//  1. indicator: the leaves near the sphere get lambda, the plane-cut solid fraction of the leaf
+//     with the curvature shift (VolumeFraction.h), and the rigid-body target U + omega x r. Only
+//     the finest cells in the sphere's bounding box are visited (cost of the body, not the grid).
+//     A leaf the surface passes through must be of level 0; otherwise the body has left its
+//     fine band and the step stops (SimulationError): the regrid buffer was too small.
+//  2. the fluid steps with that direct forcing (CompositeFluid::setForcing);
+//  3. the hydrodynamic load is the forcing's momentum exchange plus the rate of change of the
+//     fluid momentum inside the body (Uhlmann 2005; Kempe & Froehlich 2012):
+//       F = rho_f (-sum_c f_c + (I^n - I^(n-1)) / dt),  I = sum_c lambda_c V_c u_c,
+//       T = rho_f (-sum_c r_c x f_c + (L^n - L^(n-1)) / dt),  L = sum_c lambda_c V_c r_c x u_c,
+//     f_c = V_c (s_c + lambda_c (U_c - u*_c) / dt) the forcing per leaf with its carried source
+//     s_c (CompositeFluid::setForcing), r_c from the centre;
+//  4. Newton-Euler, explicit: m dU/dt = F + (m - rho_f V) g (gravity is not a fluid body force:
+//     the fluid pressure is the dynamic one and the hydrostatic part is the buoyancy), I_p
+//     d omega/dt = T; the centre moves with the mean of the old and new velocity.
+// The explicit internal-fluid term is stable for rho_p / rho_f > 1 (as for the uniform solver
+// without virtual mass, docs/VALIDATION.md); lighter spheres are refused.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "engine/AmrHierarchy.h"
+#include "engine/Parameters.h"
+
+namespace hfdib {
+
+class CompositeFluid;
+
+struct SphereForcing {
+  std::vector<int64_t> leaves;
+  std::vector<double> lambda;
+  std::vector<Vec3d> target;
+};
+
+/// The forcing of a sphere (centre, radius) moving with (velocity, spin) on the leaves of h.
+/// Throws SimulationError when a leaf of level > 0 is cut by the surface.
+SphereForcing sphereForcing(const AmrHierarchy& h, const Vec3d& centre, double radius,
+                            const Vec3d& velocity, const Vec3d& spin);
+
+class MovingSphere {
+ public:
+  /// Densities in kg/m^3; gravity in m/s^2. InputError for rho_p / rho_f <= 1.
+  MovingSphere(Vec3d centre, double radius, double particleDensity, double fluidDensity,
+               Vec3d gravity);
+
+  /// Step 1: the forcing on the fluid's current grid. Returns the number of forced leaves.
+  size_t applyForcing(CompositeFluid& fluid);
+  /// Steps 3 and 4, after fluid.step(dt) with the forcing of applyForcing.
+  void advance(const CompositeFluid& fluid, double dt);
+
+  const Vec3d& centre() const { return x_; }
+  const Vec3d& velocity() const { return u_; }
+  const Vec3d& spin() const { return w_; }
+  const Vec3d& force() const { return force_; }    ///< last hydrodynamic force, N
+  const Vec3d& torque() const { return torque_; }  ///< last hydrodynamic torque, N m
+  double radius() const { return r_; }
+
+ private:
+  Vec3d x_, u_{0, 0, 0}, w_{0, 0, 0};
+  double r_, rhoP_, rhoF_;
+  Vec3d g_;
+  SphereForcing forcing_;                    // of the current step
+  Vec3d inside_{0, 0, 0}, insideL_{0, 0, 0};  // I and L at the end of the last step
+  Vec3d force_{0, 0, 0}, torque_{0, 0, 0};
+};
+
+}  // namespace hfdib
