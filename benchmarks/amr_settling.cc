@@ -28,6 +28,11 @@ int main(int argc, char** argv) {
   c.levels = std::atoi(argv[2]);
   c.bandCells = std::atof(argv[3]);
   c.bufferCells = std::atof(argv[4]);
+  if (c.cellsPerDiameter < 1 || c.levels < 1 || !(c.bandCells >= 1) || !(c.bufferCells > 0)) {
+    std::fprintf(stderr, "CPD %s, LEVELS %s, BAND %s, BUFFER %s: need CPD >= 1, LEVELS >= 1, "
+                         "BAND >= 1, BUFFER > 0\n", argv[1], argv[2], argv[3], argv[4]);
+    return 2;
+  }
   const std::string out = argc > 5 ? argv[5] : "amr_settling.csv";
   if (argc > 6) c.trajectoryCsv = argv[6];
   if (const char* e = std::getenv("HFDIB_SETTLE_END")) c.endTime = std::atof(e);

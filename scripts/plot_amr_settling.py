@@ -6,8 +6,11 @@ adaptive, the fine band following the sphere) and docs/settling_runs.csv (the un
 solver of issue 5), and draws the error of the terminal velocity against the measured
 u_inf = 0.128 m/s (ten Cate et al. 2002) against CPU time (left) and against cells (right).
 
-With TRAJECTORIES.csv (columns case, cells_per_diameter, levels, band_cells, t_s, w_m_s) and
+With TRAJECTORIES.csv (columns case, cells_per_diameter, levels, band_cells, t_s, z_m, w_m_s) and
 OUT2.png it also draws the settling speed against time of each case with its measured u_inf.
+That file is the bench's per-run trajectory files (t_s, z_m, w_m_s, leaves) with the run's case,
+cells/D, levels and band put in front; docs/amr_settling_trajectories.csv keeps every
+(steps / 150)-th row of the runs it plots.
 
 usage: plot_amr_settling.py AMR_RUNS.csv MAC_RUNS.csv OUT.png [TRAJECTORIES.csv OUT2.png]
 """
@@ -20,8 +23,12 @@ import matplotlib.pyplot as plt
 
 
 def main(amr_path, mac_path, out):
-    amr = list(csv.DictReader(open(amr_path)))
-    mac = [r for r in csv.DictReader(open(mac_path)) if r["case"] == "E4"]
+    amr = [r for r in csv.DictReader(open(amr_path)) if r["case"] == "E4"]
+    latest = {}  # the latest MAC run of each resolution
+    for r in csv.DictReader(open(mac_path)):
+        if r["case"] == "E4":
+            latest[r["cells_per_diameter"]] = r
+    mac = list(latest.values())
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
     series = [
         ("uniform MAC solver (issue 5)",

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <unordered_map>
 
 #include "engine/Errors.h"
 #include "solvers/fluid/ParallelOps.h"
@@ -336,7 +337,10 @@ void CompositeFluid::regridFrom(const CompositeFluid& old) {
   const size_t n = to.leafCount();
   forEachIndex(n, [&](size_t c) {
     const AmrLeaf& lf = to.leaf(c);
-    for (int a = 0; a < 3; ++a) u_[a][c] = averageOver(from, old.u_[a], lf.level, lf.cell);
+    for (int a = 0; a < 3; ++a) {
+      u_[a][c] = averageOver(from, old.u_[a], lf.level, lf.cell);
+      nPrev_[a][c] = averageOver(from, old.nPrev_[a], lf.level, lf.cell);
+    }
     p_[c] = averageOver(from, old.p_, lf.level, lf.cell);
   });
   // The carried forcing moves with the leaves that exist in both grids (the fine band around a
@@ -351,10 +355,55 @@ void CompositeFluid::regridFrom(const CompositeFluid& old) {
     for (int a = 0; a < 3; ++a) carry_[a][k] = old.carry_[a][c];
     carriedLeaves_.push_back(k);
   }
+  // The Adams-Bashforth history moves the same way (a restart with forward Euler at every regrid
+  // changed a settling sphere's speed by 0.4 % on a grid regridded onto itself).
   time_ = old.time_;
   steps_ = old.steps_;
-  haveHistory_ = false;
-  projectInitial();
+  dtPrev_ = old.dtPrev_;
+  haveHistory_ = old.haveHistory_;
+  transferFaces(old);
+  std::vector<double> phi;
+  project(uf_, 1.0, phi);
+}
+
+namespace {
+
+/// A key for a composite face: its axis, its size (level), how many leaves each side has, and
+/// the cell of its first side at the face's level (the lo side's, or the hi side's for a box
+/// face with no lo side). Two grids share a face exactly when the keys match.
+uint64_t faceKey(const AmrHierarchy& h, const CompositeFace& f) {
+  const bool useHi = f.nLo == 0;
+  const auto& side = useHi ? f.hi : f.lo;
+  const int count = useHi ? f.nHi : f.nLo;
+  const AmrLeaf& leaf = h.leaf(size_t(side[0]));
+  const int shift = count == 4 ? 1 : 0;  // the fine leaves of a coarse face: their parent
+  auto code = [](int c) { return uint64_t(c == 4 ? 2 : c); };
+  uint64_t key = uint64_t(f.axis) * 16 + uint64_t(f.level);
+  key = (key << 4) | (code(f.nLo) << 2) | code(f.nHi);
+  for (int a = 0; a < 3; ++a) key = (key << 17) | uint64_t(leaf.cell[a] >> shift);
+  return key;
+}
+
+}  // namespace
+
+void CompositeFluid::transferFaces(const CompositeFluid& old) {
+  // Faces that exist in both grids (same size, place and sides) keep their projected velocity, so
+  // that a regrid leaves the flow where the grid did not change (the fine band around a body)
+  // as it was; the others are interpolated from the transferred centred velocities and the
+  // projection then only corrects what they change. Interpolating every face and projecting
+  // the whole field made each regrid a slip at a body's surface (the centred field of the
+  // approximate projection is not discretely divergence-free there).
+  const AmrHierarchy& from = old.grid().hierarchy();
+  const AmrHierarchy& to = grid_->hierarchy();
+  std::unordered_map<uint64_t, size_t> oldFaces;
+  const auto& of = old.grid().faces();
+  for (size_t i = 0; i < of.size(); ++i) oldFaces.emplace(faceKey(from, of[i]), i);
+  interpolateToFaces(u_, uf_);
+  const auto& nf = grid_->faces();
+  forEachIndex(nf.size(), [&](size_t i) {
+    const auto it = oldFaces.find(faceKey(to, nf[i]));
+    if (it != oldFaces.end()) uf_[i] = old.uf_[it->second];
+  });
 }
 
 void CompositeFluid::projectInitial() {

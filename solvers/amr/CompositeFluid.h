@@ -80,8 +80,10 @@ class CompositeFluid {
   /// Regridding: takes the state of `old` (another hierarchy of the same box) and projects it.
   /// A new leaf inside a coarser or equal old leaf takes its value (injection); a new leaf over
   /// finer old leaves takes their volume average. Both conserve sum V u exactly, and the
-  /// projection conserves it too (the face gradients telescope). The pressure is carried over
-  /// the same way; the Adams-Bashforth history restarts (the next step is forward Euler).
+  /// projection conserves it too (the face gradients telescope). A face that exists in both
+  /// grids keeps its velocity; the others are interpolated before the projection. The
+  /// Adams-Bashforth history (the last advection term) and the pressure are transferred like
+  /// the velocity.
   void regridFrom(const CompositeFluid& old);
   void step(double dt);
 
@@ -96,6 +98,9 @@ class CompositeFluid {
   int lastMomentumIterations() const { return momentumIterations_; }
 
  private:
+  /// regridFrom's face field: the old face velocity where the same face exists in both grids,
+  /// interpolated from the transferred centres elsewhere.
+  void transferFaces(const CompositeFluid& old);
   /// The direct forcing of the listed leaves on u* (setForcing), with the carried source.
   void applyForcing(std::array<std::vector<double>, 3>& uStar, double dt);
   void interpolateToFaces(const std::array<std::vector<double>, 3>& u, std::vector<double>& uf) const;

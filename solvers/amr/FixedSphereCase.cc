@@ -55,12 +55,12 @@ FixedSphereResult runFixedSphere(const FixedSphereCase& su) {
   std::vector<double> lambda;
   for (size_t k = 0; k < hier->leafCount(); ++k) {
     const auto x = hier->centre(k);
-    const double sz = hier->voxelSize(hier->leaf(k).level), r = dist(x);
-    const double phi = r - R + (2 / R) * sz * sz / 24;
-    if (phi > 0.5 * std::sqrt(3.0) * sz) continue;
-    const Eigen::Vector3d nrm(x[0] - c[0], x[1] - c[1], x[2] - c[2]);
+    const double sz = hier->voxelSize(hier->leaf(k).level);
+    const Eigen::Vector3d r(x[0] - c[0], x[1] - c[1], x[2] - c[2]);
+    const double l = coupling::sphereCellFraction(r, r.norm(), R, sz);
+    if (l == 0) continue;
     leaves.push_back(int64_t(k));
-    lambda.push_back(r > 0 ? coupling::planeCutFraction(nrm / r, phi, sz) : 1.0);
+    lambda.push_back(l);
   }
   const size_t nForced = leaves.size();
   fluid.setForcing(std::move(leaves), std::move(lambda), std::vector<Vec3d>(nForced, {0, 0, 0}));

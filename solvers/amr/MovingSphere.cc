@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <unordered_map>
+#include <unordered_set>
 
 #include "engine/Errors.h"
 #include "solvers/amr/CompositeFluid.h"
@@ -40,6 +40,16 @@ void insideMomentum(const CompositeFluid& fluid, const SphereForcing& f, const V
 
 }  // namespace
 
+AmrHierarchy::Criterion sphereBandCriterion(const Vec3d& centre, double radius,
+                                            double finestVoxel, double band) {
+  return surfaceBandCriterion(
+      [centre, radius](const std::array<double, 3>& p) {
+        const double dx = p[0] - centre[0], dy = p[1] - centre[1], dz = p[2] - centre[2];
+        return std::abs(std::sqrt(dx * dx + dy * dy + dz * dz) - radius);
+      },
+      finestVoxel, band);
+}
+
 SphereForcing sphereForcing(const AmrHierarchy& h, const Vec3d& centre, double radius,
                             const Vec3d& velocity, const Vec3d& spin) {
   const double h0 = h.voxelSize(0);
@@ -51,32 +61,31 @@ SphereForcing sphereForcing(const AmrHierarchy& h, const Vec3d& centre, double r
     hi[a] = std::min(h.cells(0)[a] - 1, int(std::floor((centre[a] + radius) / h0)) + 2);
   }
   SphereForcing f;
-  std::unordered_map<int64_t, bool> seen;
+  std::unordered_set<int64_t> seen;
   for (int i = lo[0]; i <= hi[0]; ++i)
     for (int j = lo[1]; j <= hi[1]; ++j)
       for (int k = lo[2]; k <= hi[2]; ++k) {
         const int64_t c = h.leafAtFinestCell({i, j, k});
-        if (!seen.emplace(c, true).second) continue;
+        if (!seen.insert(c).second) continue;
         const AmrLeaf& leaf = h.leaf(size_t(c));
         const double s = h.voxelSize(leaf.level);
         const auto x = h.centre(size_t(c));
         const Vec3d r{x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};
-        const double d = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-        // Signed distance with the curvature shift of the HFDIB indicator (FixedSphereCase).
-        const double phi = d - radius + (2 / radius) * s * s / 24;
-        const double reach = 0.5 * std::sqrt(3.0) * s;
-        if (phi > reach) continue;
-        if (leaf.level > 0 && phi > -reach)
+        const Eigen::Vector3d re(r[0], r[1], r[2]);
+        const double d = re.norm();
+        // A coarse leaf the surface may pass through (the unshifted distance within half its
+        // diagonal of the surface): the body has left its fine band.
+        if (leaf.level > 0 && std::abs(d - radius) < 0.5 * std::sqrt(3.0) * s)
           throw SimulationError(fmt::format(
               "moving sphere: a leaf of level {} (cell {} {} {}) is cut by the surface of the "
               "sphere at ({:.6g}, {:.6g}, {:.6g}) m: the body has left its fine band (regrid "
               "more often or widen the buffer)",
               leaf.level, leaf.cell[0], leaf.cell[1], leaf.cell[2], centre[0], centre[1],
               centre[2]));
-        const Eigen::Vector3d n(r[0], r[1], r[2]);
+        const double lambda = coupling::sphereCellFraction(re, d, radius, s);
+        if (lambda == 0) continue;
         f.leaves.push_back(c);
-        f.lambda.push_back(phi < -reach || d == 0 ? 1.0
-                                                  : coupling::planeCutFraction(n / d, phi, s));
+        f.lambda.push_back(lambda);
         const Vec3d wr = cross(spin, r);
         f.target.push_back({velocity[0] + wr[0], velocity[1] + wr[1], velocity[2] + wr[2]});
       }
@@ -94,17 +103,49 @@ MovingSphere::MovingSphere(Vec3d centre, double radius, double particleDensity,
 }
 
 size_t MovingSphere::applyForcing(CompositeFluid& fluid) {
-  const bool first = forcing_.leaves.empty();
   forcing_ = sphereForcing(fluid.grid().hierarchy(), x_, r_, u_, w_);
-  if (first) insideMomentum(fluid, forcing_, x_, inside_, insideL_);
+  forcingCentre_ = x_;
+  if (!started_) insideMomentum(fluid, forcing_, x_, inside_, insideL_);
+  started_ = true;
   fluid.setForcing(forcing_.leaves, forcing_.lambda, forcing_.target);
   return forcing_.leaves.size();
+}
+
+void MovingSphere::regridded(const CompositeFluid& old, const CompositeFluid& fluid) {
+  if (!started_) return;
+  // The last step's leaves and lambda, found again in the new grid: I and L of the same body
+  // region, so that the next difference sees neither the projection's change nor a lambda that
+  // moved with the body (leaves entering and leaving the region do not carry the same velocity).
+  const AmrHierarchy& from = old.grid().hierarchy();
+  const AmrHierarchy& to = fluid.grid().hierarchy();
+  SphereForcing same = forcing_;
+  for (int64_t& c : same.leaves) {
+    const AmrLeaf& lf = from.leaf(size_t(c));
+    c = to.lookup(lf.level, lf.cell);
+    if (c < 0)
+      throw SimulationError(fmt::format(
+          "moving sphere: a leaf of the body (level {}, cell {} {} {}) is not in the new grid "
+          "(the regrid must keep the body's leaves)",
+          lf.level, lf.cell[0], lf.cell[1], lf.cell[2]));
+  }
+  Vec3d p, l;
+  insideMomentum(fluid, same, forcingCentre_, p, l);
+  const Vec3d moved{x_[0] - forcingCentre_[0], x_[1] - forcingCentre_[1],
+                    x_[2] - forcingCentre_[2]};
+  const Vec3d shift = cross(moved, p);
+  inside_ = p;
+  for (int a = 0; a < 3; ++a) insideL_[a] = l[a] - shift[a];
 }
 
 void MovingSphere::advance(const CompositeFluid& fluid, double dt) {
   constexpr double kPi = 3.14159265358979323846;
   const auto& h = fluid.grid().hierarchy();
   const auto& f = fluid.forcingPerLeaf();
+  if (f.size() != forcing_.leaves.size())
+    throw SimulationError(fmt::format(
+        "moving sphere: the fluid forced {} leaves, the sphere set {} (advance() must follow "
+        "the fluid step of applyForcing())",
+        f.size(), forcing_.leaves.size()));
   // The force from the total (the carried source of leaves just left included), the torque
   // from the forced leaves.
   const Vec3d sumF = fluid.forcingRate();
@@ -116,6 +157,7 @@ void MovingSphere::advance(const CompositeFluid& fluid, double dt) {
   }
   Vec3d p, l;
   insideMomentum(fluid, forcing_, x_, p, l);
+  const Vec3d x0 = x_;
   const double vol = 4.0 / 3.0 * kPi * r_ * r_ * r_, m = rhoP_ * vol;
   const double inertia = 0.4 * m * r_ * r_;
   for (int a = 0; a < 3; ++a) {
@@ -126,8 +168,12 @@ void MovingSphere::advance(const CompositeFluid& fluid, double dt) {
     w_[a] += dt * torque_[a] / inertia;
     x_[a] += 0.5 * dt * (uOld + u_[a]);
   }
+  // L about the new centre: L(x') = L(x) - (x' - x) x I, so that the next difference measures
+  // the change of the inside fluid's angular momentum, not the move of the reference point.
+  const Vec3d moved{x_[0] - x0[0], x_[1] - x0[1], x_[2] - x0[2]};
+  const Vec3d shift = cross(moved, p);
   inside_ = p;
-  insideL_ = l;
+  for (int a = 0; a < 3; ++a) insideL_[a] = l[a] - shift[a];
 }
 
 }  // namespace hfdib

@@ -4,7 +4,7 @@
 //
 // Each step (docs/ADAPTIVE.md, "Moving bodies"):
 //  1. indicator: the leaves near the sphere get lambda, the plane-cut solid fraction of the leaf
-//     with the curvature shift (VolumeFraction.h), and the rigid-body target U + omega x r. Only
+//     with the curvature shift (sphereCellFraction), and the rigid-body target U + omega x r. Only
 //     the finest cells in the sphere's bounding box are visited (cost of the body, not the grid).
 //     A leaf the surface passes through must be of level 0; otherwise the body has left its
 //     fine band and the step stops (SimulationError): the regrid buffer was too small.
@@ -14,7 +14,9 @@
 //       F = rho_f (-sum_c f_c + (I^n - I^(n-1)) / dt),  I = sum_c lambda_c V_c u_c,
 //       T = rho_f (-sum_c r_c x f_c + (L^n - L^(n-1)) / dt),  L = sum_c lambda_c V_c r_c x u_c,
 //     f_c = V_c (s_c + lambda_c (U_c - u*_c) / dt) the forcing per leaf with its carried source
-//     s_c (CompositeFluid::setForcing), r_c from the centre;
+//     s_c (CompositeFluid::setForcing), r_c from the centre; I and L are taken at the end of the
+//     step, after the projection (the uniform solver takes them after the forcing, before its
+//     projection), and L^(n-1) is moved to the new centre;
 //  4. Newton-Euler, explicit: m dU/dt = F + (m - rho_f V) g (gravity is not a fluid body force:
 //     the fluid pressure is the dynamic one and the hydrostatic part is the buoyancy), I_p
 //     d omega/dt = T; the centre moves with the mean of the old and new velocity.
@@ -37,6 +39,11 @@ struct SphereForcing {
   std::vector<Vec3d> target;
 };
 
+/// The refinement criterion of a band of `band` metres on both sides of a sphere's surface
+/// (surfaceBandCriterion with the distance | |x - centre| - radius |).
+AmrHierarchy::Criterion sphereBandCriterion(const Vec3d& centre, double radius,
+                                            double finestVoxel, double band);
+
 /// The forcing of a sphere (centre, radius) moving with (velocity, spin) on the leaves of h.
 /// Throws SimulationError when a leaf of level > 0 is cut by the surface.
 SphereForcing sphereForcing(const AmrHierarchy& h, const Vec3d& centre, double radius,
@@ -52,6 +59,11 @@ class MovingSphere {
   size_t applyForcing(CompositeFluid& fluid);
   /// Steps 3 and 4, after fluid.step(dt) with the forcing of applyForcing.
   void advance(const CompositeFluid& fluid, double dt);
+  /// After the fluid was regridded (fluid.regridFrom(old), which projects the transferred
+  /// field): I and L of the last step's leaves and lambda taken again on the new grid, so that
+  /// the next load differences two values of the same field over the same region rather than
+  /// the projection's change. SimulationError if a leaf of the body is not in the new grid.
+  void regridded(const CompositeFluid& old, const CompositeFluid& fluid);
 
   const Vec3d& centre() const { return x_; }
   const Vec3d& velocity() const { return u_; }
@@ -65,8 +77,10 @@ class MovingSphere {
   double r_, rhoP_, rhoF_;
   Vec3d g_;
   SphereForcing forcing_;                    // of the current step
+  Vec3d forcingCentre_{0, 0, 0};             // the centre forcing_ was built at
   Vec3d inside_{0, 0, 0}, insideL_{0, 0, 0};  // I and L at the end of the last step
   Vec3d force_{0, 0, 0}, torque_{0, 0, 0};
+  bool started_ = false;  // I and L exist
 };
 
 }  // namespace hfdib

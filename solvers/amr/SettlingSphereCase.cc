@@ -55,14 +55,7 @@ Setup makeSetup(const SettlingSphereCase& c) {
 /// The fluid on a hierarchy whose level 0 covers bandCells + bufferCells around the sphere at x.
 std::unique_ptr<CompositeFluid> fluidAround(const SettlingSphereCase& c, const Setup& s,
                                             const Vec3d& x) {
-  const double r = 0.5 * c.diameter;
-  auto band = surfaceBandCriterion(
-      [x, r](const std::array<double, 3>& p) {
-        const double d = std::sqrt((p[0] - x[0]) * (p[0] - x[0]) + (p[1] - x[1]) * (p[1] - x[1]) +
-                                   (p[2] - x[2]) * (p[2] - x[2]));
-        return std::abs(d - r);
-      },
-      s.h, (c.bandCells + c.bufferCells) * s.h);
+  auto band = sphereBandCriterion(x, 0.5 * c.diameter, s.h, (c.bandCells + c.bufferCells) * s.h);
   auto hier = AmrHierarchy::build(s.cells, {false, false, false}, s.h, c.levels, band);
   return std::make_unique<CompositeFluid>(std::make_shared<CompositeGrid>(hier, s.types),
                                           s.settings);
@@ -92,7 +85,9 @@ SettlingSphereResult runSettlingSphere(const SettlingSphereCase& c) {
   // solver's validation) and the Courant number on the expected speed.
   const double tau = c.particleDensity / c.fluidDensity * r * r / (15 * c.viscosity);
   const double dt = std::min(0.25 * tau, c.courant * s.h / c.referenceSpeed);
-  std::FILE* traj = c.trajectoryCsv.empty() ? nullptr : std::fopen(c.trajectoryCsv.c_str(), "w");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(
+      c.trajectoryCsv.empty() ? nullptr : std::fopen(c.trajectoryCsv.c_str(), "w"), &std::fclose);
+  std::FILE* traj = file.get();
   if (!c.trajectoryCsv.empty() && !traj)
     throw InputError(fmt::format("settling sphere: cannot write {}", c.trajectoryCsv));
   if (traj) std::fprintf(traj, "t_s,z_m,w_m_s,leaves\n");
@@ -106,6 +101,7 @@ SettlingSphereResult runSettlingSphere(const SettlingSphereCase& c) {
       regridAt = sphere.centre();
       auto next = fluidAround(c, s, regridAt);
       next->regridFrom(*fluid);
+      sphere.regridded(*fluid, *next);
       fluid = std::move(next);
       ++res.regrids;
       res.regridSeconds += seconds(r0, Clock::now());
@@ -127,7 +123,6 @@ SettlingSphereResult runSettlingSphere(const SettlingSphereCase& c) {
       throw SimulationError(fmt::format("settling sphere: velocity not finite at step {}",
                                         res.steps));
   }
-  if (traj) std::fclose(traj);
   res.time = fluid->time();
   res.meanLeaves = res.steps ? leafSum / res.steps : 0;
   res.leavesPerLevel = fluid->grid().hierarchy().leavesPerLevel();

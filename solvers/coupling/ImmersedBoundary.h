@@ -122,7 +122,9 @@ class ImmersedBoundary {
   /// with nu dt / h^2) vanishes at steady state.
   void addSource(FaceField& rhs, double dt);
   /// Direct forcing of u towards the bodies' velocities; computes each body's hydrodynamic load
-  /// (this step's correction plus the carried-over source).
+  /// (this step's correction plus the carried-over source). The targets of all bodies are taken
+  /// from u before any of them is forced (a probe near another body reads its unforced faces),
+  /// then the bodies are forced in parallel: the result does not depend on their order.
   void applyForcing(FaceField& u, double dt, const std::vector<ImmersedBody>& bodies);
 
   const std::vector<BodyCover>& covers() const { return covers_; }

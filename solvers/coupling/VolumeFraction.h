@@ -45,4 +45,15 @@ inline double planeCutFraction(const Eigen::Vector3d& n, double phi, double h) {
   return std::clamp(sum / (6 * m[0] * m[1] * m[2]), 0.0, 1.0);
 }
 
+/// Solid fraction of a cube of edge s centred at distance d from the centre of a sphere of
+/// radius R (the direction r / d): the plane cut at the signed distance with the curvature shift
+/// d - R + s^2 / (12 R) (the HFDIB indicator's), 1 deeper than half a diagonal inside, 0 beyond
+/// it outside.
+inline double sphereCellFraction(const Eigen::Vector3d& r, double d, double R, double s) {
+  const double phi = d - R + (2 / R) * s * s / 24, reach = 0.5 * std::sqrt(3.0) * s;
+  if (phi >= reach) return 0.0;
+  if (phi <= -reach || d == 0) return 1.0;
+  return planeCutFraction(r / d, phi, s);
+}
+
 }  // namespace hfdib::coupling

@@ -213,3 +213,41 @@ TEST(CompositeFluid, RegridConservesMomentumAndProjects) {
   b.step(0.05);  // and it goes on
   EXPECT_LT(b.maxDivergence(), 1e-6);
 }
+
+TEST(CompositeFluid, RegridOntoItselfChangesNothing) {
+  // A regrid onto the same hierarchy must be the identity: every face exists in both grids and
+  // keeps its velocity, the transfer is exact, the Adams-Bashforth history moves along, so the
+  // projection has nothing to correct and the next steps are those of the grid never regridded.
+  // (Interpolating every face and restarting the history changed a settling sphere's terminal
+  // speed by 3.3 % when regridded onto its own grid every 7 steps.) Tolerance: the solvers'
+  // 1e-9 relative residuals, over a field of size 1.
+  const int n = 32;
+  const double L = 2 * kPi, h = L / n;
+  auto hier = AmrHierarchy::build({n, n, 4}, {true, true, true}, h, 3, slab(h, 0.25 * L, 0.5 * L));
+  const std::array<BoundaryType, 6> periodic{BoundaryType::Periodic, BoundaryType::Periodic,
+                                             BoundaryType::Periodic, BoundaryType::Periodic,
+                                             BoundaryType::Periodic, BoundaryType::Periodic};
+  CompositeFluidSettings s;
+  for (auto& f : s.faces) f.type = BoundaryType::Periodic;
+  s.viscosity = 0.05;
+  CompositeFluid a(std::make_shared<CompositeGrid>(hier, periodic), s);
+  for (size_t c = 0; c < hier->leafCount(); ++c) {
+    const auto x = hier->centre(c);
+    a.velocity()[0][c] = 0.5 + std::sin(x[0]) * std::cos(x[1]);
+    a.velocity()[1][c] = -std::cos(x[0]) * std::sin(x[1]);
+  }
+  a.projectInitial();
+  for (int k = 0; k < 3; ++k) a.step(0.05);
+  CompositeFluid b(std::make_shared<CompositeGrid>(hier, periodic), s);
+  b.regridFrom(a);
+  for (int k = 0; k < 3; ++k) {
+    a.step(0.05);
+    b.step(0.05);
+  }
+  double diff = 0;
+  for (int q = 0; q < 3; ++q)
+    for (size_t c = 0; c < hier->leafCount(); ++c)
+      diff = std::max(diff, std::abs(a.velocity()[q][c] - b.velocity()[q][c]));
+  std::printf("regridded onto itself, 3 steps later: max velocity difference %.2e\n", diff);
+  EXPECT_LT(diff, 1e-7);
+}

@@ -22,14 +22,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 std::shared_ptr<const AmrHierarchy> bandAround(const Vec3d& x, double r, double h, int n,
                                                int levels, double band) {
-  auto crit = surfaceBandCriterion(
-      [x, r](const std::array<double, 3>& p) {
-        return std::abs(std::sqrt((p[0] - x[0]) * (p[0] - x[0]) + (p[1] - x[1]) * (p[1] - x[1]) +
-                                  (p[2] - x[2]) * (p[2] - x[2])) -
-                        r);
-      },
-      h, band * h);
-  return AmrHierarchy::build({n, n, n}, {false, false, false}, h, levels, crit);
+  return AmrHierarchy::build({n, n, n}, {false, false, false}, h, levels,
+                             sphereBandCriterion(x, r, h, band * h));
 }
 
 }  // namespace
