@@ -120,8 +120,9 @@ void compareSettling(const std::string& name, int cpd, int levels, double band, 
 }  // namespace
 
 // E4 (Re 32) at 6 cells/D (CI, ~15 s): 3 levels, band 4 + buffer 2. Against ten Cate the
-// tolerance is the coarse grid's: this grid is 5.7 % slow at 6 cells/D on one level and 3.2-3.4 %
-// at 12-24 (docs/VALIDATION.md), the uniform MAC solver 8.2 % at 6; 8 % bounds it.
+// tolerance is the coarse grid's: this grid is 5.7 % slow at 6 cells/D on one level (6.2 %
+// adaptive) and 2.9-3.3 % at 12-24 (docs/VALIDATION.md), the uniform MAC solver 8.2 % at 6; 8 %
+// bounds it.
 TEST(AdaptiveSettling, E4At6CellsPerDiameter) {
   compareSettling("amr_settling_E4_6cpd", 6, 3, 4, 2, 0.08);
 }
@@ -134,8 +135,9 @@ TEST(AdaptiveSettling, E1At6CellsPerDiameter) {
 }
 
 // E4 at 12 cells/D (`long`, ~8 min: the uniform grid has 819 200 cells): 3 levels, band 6 +
-// buffer 3 (0.5 D + 0.25 D). The 3 % is not reached for E4: this solver converges to
-// -3.3 % (12 / 18 / 24 cells/D: -3.2 / -3.3 / -3.4 %, docs/VALIDATION.md), so the bound is 4 %.
+// buffer 3 (0.5 D + 0.25 D). The 3 % is not reached for E4 on the adaptive grid: it
+// stays at -3.3 % (12 and 24 cells/D; the uniform 12 cells/D grid -2.9 %), and the measured value
+// lies 1.9 % above the standard drag curve (docs/VALIDATION.md), so the bound is 4 %.
 TEST(AdaptiveSettling, E4At12CellsPerDiameter) {
   compareSettling("amr_settling_E4_12cpd", 12, 3, 6, 3, 0.04);
 }
