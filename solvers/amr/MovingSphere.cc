@@ -164,8 +164,10 @@ void MovingSphere::advance(const CompositeFluid& fluid, double dt) {
     force_[a] = rhoF_ * (-sumF[a] + (p[a] - inside_[a]) / dt);
     torque_[a] = rhoF_ * (-sumT[a] + (l[a] - insideL_[a]) / dt);
     const double uOld = u_[a];
-    u_[a] += dt * (force_[a] + (m - rhoF_ * vol) * g_[a]) / m;
-    w_[a] += dt * torque_[a] / inertia;
+    if (!prescribed_) {
+      u_[a] += dt * (force_[a] + (m - rhoF_ * vol) * g_[a]) / m;
+      w_[a] += dt * torque_[a] / inertia;
+    }
     x_[a] += 0.5 * dt * (uOld + u_[a]);
   }
   // L about the new centre: L(x') = L(x) - (x' - x) x I, so that the next difference measures

@@ -65,6 +65,14 @@ class MovingSphere {
   /// the projection's change. SimulationError if a leaf of the body is not in the new grid.
   void regridded(const CompositeFluid& old, const CompositeFluid& fluid);
 
+  /// A prescribed motion: the velocity and spin stay as set; advance() still computes the load
+  /// and moves the centre (e.g. a sphere spun at a given rate, to measure its torque).
+  void prescribe(const Vec3d& velocity, const Vec3d& spin) {
+    u_ = velocity;
+    w_ = spin;
+    prescribed_ = true;
+  }
+
   const Vec3d& centre() const { return x_; }
   const Vec3d& velocity() const { return u_; }
   const Vec3d& spin() const { return w_; }
@@ -81,6 +89,7 @@ class MovingSphere {
   Vec3d inside_{0, 0, 0}, insideL_{0, 0, 0};  // I and L at the end of the last step
   Vec3d force_{0, 0, 0}, torque_{0, 0, 0};
   bool started_ = false;  // I and L exist
+  bool prescribed_ = false;
 };
 
 }  // namespace hfdib

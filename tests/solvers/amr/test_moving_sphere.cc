@@ -10,6 +10,7 @@
 #include <string>
 
 #include "engine/Errors.h"
+#include "solvers/amr/CompositeFluid.h"
 #include "solvers/amr/MovingSphere.h"
 #include "solvers/amr/SettlingSphereCase.h"
 #include "tests/support/ValidationSummary.h"
@@ -60,6 +61,54 @@ TEST(MovingSphere, RefusesASurfaceOnCoarseLeaves) {
   EXPECT_THROW(sphereForcing(*hier, {0.5, 0.5, 0.5 + 4 * h}, r, {0, 0, 0}, {0, 0, 0}),
                SimulationError);
   EXPECT_THROW(MovingSphere({0.5, 0.5, 0.5}, r, 900, 1000, {0, 0, -9.81}), InputError);
+}
+
+// The torque: a sphere spun at a fixed rate at the centre of a closed box of fluid at rest, at
+// rotational Reynolds number Omega R^2 / nu = 0.1, against the Stokes torque 8 pi mu R^3 Omega
+// (Lamb; the walls at 7 D add (R / L)^3 ~ 0.3 %, the O(Re^2) inertia less). Measured at 8 cells/D
+// (3 levels, band 4): -16.6 / -28.8 / -35.0 % at nu dt / h^2 = 0.25 / 1 / 2 (docs/VALIDATION.md).
+// The volume forcing with the carried source slips on the partial leaves by dt (1 - lambda) F /
+// lambda at its fixed point, so the torque depends on dt; the 3 % is NOT met for the
+// torque. This test guards that figure (sign, steadiness, and no worse than 20 % at
+// nu dt / h^2 = 0.25) until an interpolated forcing (the uniform solver's) replaces it.
+TEST(MovingSphere, SpinningSphereStokesTorque) {
+  const double D = 0.015, R = 0.5 * D, L = 0.1, nu = 3.85e-4, rho = 970;
+  const double omega = 0.1 * nu / (R * R);
+  const int cpd = 8, n = 56;  // h = D / 8, the box 56 h = 0.105 m
+  const double h = D / cpd;
+  const Vec3d x{0.5 * n * h, 0.5 * n * h, 0.5 * n * h};
+  auto hier = AmrHierarchy::build({n, n, n}, {false, false, false}, h, 3,
+                                  sphereBandCriterion(x, R, h, 4 * h));
+  CompositeFluidSettings s;
+  std::array<BoundaryType, 6> walls;
+  for (int f = 0; f < 6; ++f) s.faces[f].type = walls[f] = BoundaryType::Wall;
+  s.viscosity = nu;
+  s.pressureTolerance = s.momentumTolerance = 1e-8;
+  CompositeFluid fluid(std::make_shared<CompositeGrid>(hier, walls), s);
+  fluid.projectInitial();
+  MovingSphere sphere(x, R, 2 * rho, rho, {0, 0, 0});
+  sphere.prescribe({0, 0, 0}, {0, 0, omega});
+  // The rotlet decays as 1/r^2: the torque settles within some tens of R^2 / nu (2 s = 14 R^2 /
+  // nu; it moves by 4e-4 of itself over the last quarter). HFDIB_SPIN_K sets nu dt / h^2.
+  const double dt = (std::getenv("HFDIB_SPIN_K") ? std::atof(std::getenv("HFDIB_SPIN_K")) : 0.25) * h * h / nu;
+  const int steps = int(2.0 / dt);
+  double last = 0;
+  for (int k = 0; k < steps; ++k) {
+    sphere.applyForcing(fluid);
+    fluid.step(dt);
+    sphere.advance(fluid, dt);
+    last = sphere.torque()[2];
+    if (std::getenv("HFDIB_SPIN_K") && k % (steps / 8) == 0) std::printf("  t %.3f torque %.5e\n", fluid.time(), last);
+  }
+  const double stokes = -8 * kPi * rho * nu * R * R * R * omega * (1 + std::pow(R / (0.5 * L), 3));
+  const double err = last / stokes - 1;
+  std::printf("spinning sphere, Re_rot 0.1, %d cells/D, %d steps: torque %.5e N m against Stokes "
+              "%.5e (%+.2f %%); force %.1e N\n",
+              cpd, steps, last, stokes, 100 * err, std::abs(sphere.force()[0]) + std::abs(sphere.force()[1]));
+  EXPECT_LT(std::abs(err), 0.20);
+  EXPECT_LT(last, 0);  // it resists the spin
+  test::recordValidation("amr_spinning_sphere_8cpd", "torque_rel_error_vs_stokes", err, 0, 0.20,
+                         "1", std::abs(err) < 0.20);
 }
 
 namespace {
