@@ -96,17 +96,15 @@ void CompositeFluid::interpolateToFaces(const std::array<std::vector<double>, 3>
   const auto& faces = grid_->faces();
   const AmrHierarchy& h = grid_->hierarchy();
   uf.resize(faces.size());
-  forEachIndex(faces.size(), [&](size_t i) {
-    const CompositeFace& f = faces[i];
-    const auto& ua = u[f.axis];
-    if (f.wall) {
-      uf[i] = faceBoundaryVelocity(f, f.axis);
-    } else if (f.outlet) {
-      uf[i] = ua[CompositeGrid::boundaryLeaf(f)];
-    } else {
-      uf[i] = interpolate(h, f, ua);
-    }
-  });
+  forEachIndex(faces.size(), [&](size_t i) { uf[i] = faceValue(h, faces[i], u); });
+}
+
+double CompositeFluid::faceValue(const AmrHierarchy& h, const CompositeFace& f,
+                                 const std::array<std::vector<double>, 3>& u) const {
+  const auto& ua = u[f.axis];
+  if (f.wall) return faceBoundaryVelocity(f, f.axis);
+  if (f.outlet) return ua[CompositeGrid::boundaryLeaf(f)];
+  return interpolate(h, f, ua);
 }
 
 void CompositeFluid::centredGradient(const std::vector<double>& p, const std::vector<double>& gf,
@@ -398,11 +396,11 @@ void CompositeFluid::transferFaces(const CompositeFluid& old) {
   std::unordered_map<uint64_t, size_t> oldFaces;
   const auto& of = old.grid().faces();
   for (size_t i = 0; i < of.size(); ++i) oldFaces.emplace(faceKey(from, of[i]), i);
-  interpolateToFaces(u_, uf_);
   const auto& nf = grid_->faces();
+  uf_.resize(nf.size());
   forEachIndex(nf.size(), [&](size_t i) {
     const auto it = oldFaces.find(faceKey(to, nf[i]));
-    if (it != oldFaces.end()) uf_[i] = old.uf_[it->second];
+    uf_[i] = it != oldFaces.end() ? old.uf_[it->second] : faceValue(to, nf[i], u_);
   });
 }
 

@@ -104,6 +104,10 @@ class CompositeFluid {
   /// The direct forcing of the listed leaves on u* (setForcing), with the carried source.
   void applyForcing(std::array<std::vector<double>, 3>& uStar, double dt);
   void interpolateToFaces(const std::array<std::vector<double>, 3>& u, std::vector<double>& uf) const;
+  /// One face of interpolateToFaces: the given velocity on walls and inlets, the leaf's on
+  /// outlets, the linear interpolation along the axis elsewhere.
+  double faceValue(const AmrHierarchy& h, const CompositeFace& f,
+                   const std::array<std::vector<double>, 3>& u) const;
   /// G_c p, with gf = grid().gradient(p) (the face gradient the caller already has).
   void centredGradient(const std::vector<double>& p, const std::vector<double>& gf,
                        std::array<std::vector<double>, 3>& g) const;

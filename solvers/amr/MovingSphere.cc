@@ -130,6 +130,13 @@ void MovingSphere::regridded(const CompositeFluid& old, const CompositeFluid& fl
   }
   Vec3d p, l;
   insideMomentum(fluid, same, forcingCentre_, p, l);
+  keepInside(p, l);
+}
+
+void MovingSphere::keepInside(const Vec3d& p, const Vec3d& l) {
+  // L about the current centre: L(x') = L(x) - (x' - x) x I, so that the next difference
+  // measures the change of the inside fluid's angular momentum, not the move of the reference
+  // point.
   const Vec3d moved{x_[0] - forcingCentre_[0], x_[1] - forcingCentre_[1],
                     x_[2] - forcingCentre_[2]};
   const Vec3d shift = cross(moved, p);
@@ -152,12 +159,12 @@ void MovingSphere::advance(const CompositeFluid& fluid, double dt) {
   Vec3d sumT{0, 0, 0};
   for (size_t k = 0; k < f.size(); ++k) {
     const auto x = h.centre(size_t(forcing_.leaves[k]));
-    const Vec3d rxf = cross({x[0] - x_[0], x[1] - x_[1], x[2] - x_[2]}, f[k]);
+    const Vec3d rxf = cross(
+        {x[0] - forcingCentre_[0], x[1] - forcingCentre_[1], x[2] - forcingCentre_[2]}, f[k]);
     for (int a = 0; a < 3; ++a) sumT[a] += rxf[a];
   }
   Vec3d p, l;
-  insideMomentum(fluid, forcing_, x_, p, l);
-  const Vec3d x0 = x_;
+  insideMomentum(fluid, forcing_, forcingCentre_, p, l);
   const double vol = 4.0 / 3.0 * kPi * r_ * r_ * r_, m = rhoP_ * vol;
   const double inertia = 0.4 * m * r_ * r_;
   for (int a = 0; a < 3; ++a) {
@@ -170,12 +177,7 @@ void MovingSphere::advance(const CompositeFluid& fluid, double dt) {
     }
     x_[a] += 0.5 * dt * (uOld + u_[a]);
   }
-  // L about the new centre: L(x') = L(x) - (x' - x) x I, so that the next difference measures
-  // the change of the inside fluid's angular momentum, not the move of the reference point.
-  const Vec3d moved{x_[0] - x0[0], x_[1] - x0[1], x_[2] - x0[2]};
-  const Vec3d shift = cross(moved, p);
-  inside_ = p;
-  for (int a = 0; a < 3; ++a) insideL_[a] = l[a] - shift[a];
+  keepInside(p, l);
 }
 
 }  // namespace hfdib

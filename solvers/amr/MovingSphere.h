@@ -81,6 +81,9 @@ class MovingSphere {
   double radius() const { return r_; }
 
  private:
+  /// Keeps I = p and L = l (taken about forcingCentre_) as the last step's, L moved to x_.
+  void keepInside(const Vec3d& p, const Vec3d& l);
+
   Vec3d x_, u_{0, 0, 0}, w_{0, 0, 0};
   double r_, rhoP_, rhoF_;
   Vec3d g_;

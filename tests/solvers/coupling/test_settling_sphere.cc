@@ -14,8 +14,10 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <string>
 
 #include "geometry/Shapes.h"
+#include "solvers/amr/SettlingSphereCase.h"
 #include "solvers/coupling/CoupledSystem.h"
 #include "tests/support/ValidationSummary.h"
 #include "tests/validation/FluidHarness.h"
@@ -23,10 +25,14 @@
 namespace hfdib::coupling {
 namespace {
 
-// tencate2002_settling.csv: case, rho_f (kg/m^3), mu_f (Pa s), u_inf (m/s), Re, St.
-struct TenCate { const char* name; double rhoF, mu, uInf; };
-constexpr TenCate kCases[] = {{"E1", 970, 0.373, 0.038}, {"E2", 965, 0.212, 0.060},
-                              {"E3", 962, 0.113, 0.091}, {"E4", 960, 0.058, 0.128}};
+// One case of tencate2002_settling.csv (its table: tenCate2002, solvers/amr/SettlingSphereCase):
+// rho_f (kg/m^3), nu_f = mu_f / rho_f (m^2/s), u_inf (m/s).
+struct TenCate { std::string name; double rhoF, nu, uInf; };
+TenCate tenCateCase(int index) {
+  const std::string name = fmt::format("E{}", index + 1);
+  const SettlingSphereCase c = tenCate2002(name);
+  return {name, c.fluidDensity, c.viscosity, c.referenceSpeed};
+}
 
 struct SettlingResult {
   double uMax = 0, seconds = 0, cpuSeconds = 0, time = 0;
@@ -36,7 +42,7 @@ struct SettlingResult {
 SettlingResult settle(const TenCate& c, double cellsPerDiameter) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  const double D = 0.015, rhoP = 1120, nu = c.mu / c.rhoF, h = D / cellsPerDiameter;
+  const double D = 0.015, rhoP = 1120, nu = c.nu, h = D / cellsPerDiameter;
   const int nx = static_cast<int>(std::lround(0.100 / h)), nz = static_cast<int>(std::lround(0.160 / h));
   ParameterSet p = makeParameterSet();
   p.applyOverride(fmt::format("domain.cells=[{},{},{}]", nx, nx, nz));
@@ -96,7 +102,7 @@ SettlingResult settle(const TenCate& c, double cellsPerDiameter) {
 }
 
 void check(int index, double cellsPerDiameter, double tolerance) {
-  const TenCate& c = kCases[index];
+  const TenCate c = tenCateCase(index);
   const SettlingResult r = settle(c, cellsPerDiameter);
   const double err = r.uMax / c.uInf - 1;
   fmt::print("ten Cate {} at {} cells/D: u_inf {:.5f} m/s (measured {:.3f}, {:+.2f} %), t = {:.2f} s, "
@@ -108,7 +114,7 @@ void check(int index, double cellsPerDiameter, double tolerance) {
   const bool fresh = !std::ifstream(runs).good();
   if (std::FILE* f = std::fopen(runs.c_str(), "a")) {
     if (fresh) std::fprintf(f, "case,cells_per_diameter,u_max_m_s,u_ref_m_s,rel_error,fluid_steps,wall_s,cpu_s\n");
-    std::fprintf(f, "%s,%g,%.6g,%.6g,%.5g,%ld,%.1f,%.1f\n", c.name, cellsPerDiameter, r.uMax, c.uInf,
+    std::fprintf(f, "%s,%g,%.6g,%.6g,%.5g,%ld,%.1f,%.1f\n", c.name.c_str(), cellsPerDiameter, r.uMax, c.uInf,
                  err, r.steps, r.seconds, r.cpuSeconds);
     std::fclose(f);
   }
