@@ -35,12 +35,20 @@ void declareCoupledParameters(ParameterSet& p) {
                 "& Froehlich 2015): C rho_f V (a* - dU/dt) is added to each free body's equation, "
                 "a* its acceleration over the previous step, which stabilises bodies near or "
                 "below the fluid's density; 0 switches it off (docs/METHOD.md).");
-  p.declareReal("coupling.relaxation_fraction", 0.25, 0.01, 1.0, "-",
+  p.declareChoice("coupling.body_update", "explicit", {"explicit", "implicit"},
+                  "Coupled runs: how free bodies move with the fluid. explicit: the forcing drives "
+                  "the fluid towards each body's velocity at the start of the step and the body "
+                  "then takes the load this gave (with coupling.virtual_mass). implicit: the "
+                  "forcing drives the fluid towards the velocity the body has at the end of the "
+                  "step, solved together with the load (no lag between body and fluid; "
+                  "coupling.virtual_mass is not used; docs/METHOD.md).");
+  p.declareReal("coupling.relaxation_fraction", 0.25, 0.01, 8.0, "-",
                 "Coupled runs, automatic step: at most this fraction of the shortest rotational "
                 "relaxation time (rho_p / rho_f) r^2 / (15 nu) of a free body (r: its "
                 "volume-equivalent radius). Steps above 1 of it (2 with coupling.virtual_mass = "
-                "0) are unstable and refused (a fixed time.dt_fixed there is an input error); the "
-                "validation cases use 0.25, the rheometer 0.5.");
+                "0, 8 with coupling.body_update = \"implicit\") are unstable or inaccurate and "
+                "refused (a fixed time.dt_fixed there is an input error); the validation cases "
+                "use 0.25, the rheometer 0.5.");
   p.declareBool("coupling.static_cells_inactive", true,
                 "Coupled runs: cells deeper than 1.5 fluid cells inside a fixed body are left out of "
                 "the fluid grid (no unknowns; the band around its surface keeps lambda and the "
@@ -193,8 +201,16 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
   if (r.fc.solid)
     logger().info("coupling: {} fluid cells; the cores of the fixed bodies are left out",
                   r.fluid->topology().fluidCount());
-  r.coupled = std::make_unique<coupling::CoupledSystem>(*r.fluid, r.dem->system(), r.fc.density,
-                                                        p.getReal("coupling.virtual_mass"));
+  r.coupled = std::make_unique<coupling::CoupledSystem>(
+      *r.fluid, r.dem->system(), r.fc.density, p.getReal("coupling.virtual_mass"),
+      p.getString("coupling.body_update") == "implicit" ? coupling::BodyUpdate::Implicit
+                                                          : coupling::BodyUpdate::Explicit);
+  if (r.cc.relaxationFraction > r.coupled->maxStepOverRelaxation())
+    throw InputError(fmt::format(
+        "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "
+        "times for coupling.body_update = \"{}\" (docs/VALIDATION.md)",
+        at(p, "coupling.relaxation_fraction"), r.cc.relaxationFraction,
+        r.coupled->maxStepOverRelaxation(), p.getString("coupling.body_update")));
   r.maxAcceleration = reducedGravity(r.dem->system(), r.fc.density);
   return r;
 }

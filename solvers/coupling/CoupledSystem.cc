@@ -12,8 +12,9 @@
 namespace hfdib::coupling {
 
 CoupledSystem::CoupledSystem(FluidSolver& fluid, dem::DemSystem& dem, double fluidDensity,
-                             double virtualMass)
-    : fluid_(fluid), dem_(dem), density_(fluidDensity), virtualMass_(virtualMass),
+                             double virtualMass, BodyUpdate update)
+    : fluid_(fluid), dem_(dem), density_(fluidDensity),
+      virtualMass_(update == BodyUpdate::Implicit ? 0.0 : virtualMass), update_(update),
       ib_(fluid.mac(), fluidDensity) {
   fluid_.setSource([this](FaceField& rhs, double dt) { ib_.addSource(rhs, dt); });
   fluid_.setForcing([this](FaceField& u, double dt) { ib_.applyForcing(u, dt, bodies_); });
@@ -36,7 +37,18 @@ ImmersedBody immersedBody(const dem::DemSystem& dem, size_t i) {
 
 void CoupledSystem::syncBodies() {
   bodies_.resize(dem_.bodies().size());
-  for (size_t i = 0; i < bodies_.size(); ++i) bodies_[i] = immersedBody(dem_, i);
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    bodies_[i] = immersedBody(dem_, i);
+    const dem::RigidBody& b = dem_.bodies()[i];
+    if (update_ != BodyUpdate::Implicit || !b.movesFreely()) continue;
+    // The body's equation for the implicit update: the DEM adds m g to the load less the
+    // buoyancy handed to it (demLoads).
+    ImmersedBody::Dynamics& d = bodies_[i].dynamics;
+    const dem::Mat3 R = b.rotation();
+    d.mass = b.mass;
+    d.inertia = R * b.principalInertia.asDiagonal() * R.transpose();
+    d.force = (b.mass - density_ * dem_.shapes()[b.shape].volume) * dem_.gravity();
+  }
 }
 
 double CoupledSystem::relaxationTime(size_t i) const {
@@ -66,16 +78,18 @@ void CoupledSystem::checkStability(double dt) const {
     if (ratio < minDensityRatio())
       throw InputError(fmt::format(
           "body {}: density ratio rho_p / rho_f = {:.4g} is below {}: the HFDIB coupling has not been "
-          "measured stable there (with the virtual mass, coupling.virtual_mass, rising spheres "
-          "at 0.5 to 0.01 and spheres in shear at 0.5 and 0.2 are stable; docs/VALIDATION.md)", i, ratio, minDensityRatio()));
+          "measured stable there (coupling.body_update = \"implicit\" down to 0.5; \"explicit\" "
+          "with the virtual mass, coupling.virtual_mass: rising spheres at 0.5 to 0.01 and "
+          "spheres in shear at 0.5 and 0.2 are stable; docs/VALIDATION.md)", i, ratio,
+          minDensityRatio()));
     if (nu <= 0) continue;
     const double tau = relaxationTime(i);
     if (dt > maxStepOverRelaxation() * tau)
       throw SimulationError(fmt::format(
           "fluid step dt = {:.4g} s exceeds {} x the rotational relaxation time (rho_p/rho_f) r^2 / "
-          "(15 nu) = {:.4g} s of body {}: the coupling is unstable there (measured at density "
-          "ratio 1 with the virtual mass: 1.5 x is 29 % off, 2 x blows up; 1 x is within 0.1 %); "
-          "lower the time step",
+          "(15 nu) = {:.4g} s of body {}: the coupling is unstable or inaccurate there (measured "
+          "at density ratio 1: explicit with the virtual mass, 1.5 x is 29 % off and 2 x blows "
+          "up; implicit, 16 x is 6.6 % off and 8 x within 0.1 %); lower the time step",
           dt, maxStepOverRelaxation(), tau, i));
   }
 }

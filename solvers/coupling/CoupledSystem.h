@@ -38,6 +38,18 @@ struct CoupledTimings {
   double demSeconds = 0;        ///< DEM sub-steps
 };
 
+/// How a free body's velocity is advanced with the fluid.
+enum class BodyUpdate {
+  /// The forcing drives the fluid towards the body's start-of-step velocity; the DEM then
+  /// advances the body with the load this gave (with the virtual mass, see above).
+  Explicit,
+  /// The forcing drives the fluid towards the velocity the body has at the end of the step,
+  /// solved with the load it gives (ImmersedBoundary::implicitUpdate); no virtual mass. In the
+  /// spirit of the rigidity constraint of Sharma & Patankar 2005 (J. Comput. Phys. 205:439):
+  /// the fluid inside the body and the body move together, with no lag between them.
+  Implicit,
+};
+
 /// DEM body i as the immersed boundary sees it: its shape's level set, pose and velocities.
 ImmersedBody immersedBody(const dem::DemSystem& dem, size_t i);
 
@@ -46,7 +58,8 @@ class CoupledSystem {
   /// fluidDensity: kg/m^3 (the fluid solver's pressure is kinematic).
   /// virtualMass: the coefficient C above (0: the plain explicit coupling).
   CoupledSystem(FluidSolver& fluid, dem::DemSystem& dem, double fluidDensity,
-                double virtualMass = kDefaultVirtualMass);
+                double virtualMass = kDefaultVirtualMass,
+                BodyUpdate update = BodyUpdate::Explicit);
   static constexpr double kDefaultVirtualMass = 8.0;
 
   /// One coupled step; returns the number of DEM sub-steps. Fails loudly where the coupling is
@@ -54,10 +67,19 @@ class CoupledSystem {
   /// minDensityRatio(), SimulationError for dt above maxStepOverRelaxation() times a body's
   /// rotational relaxation time (rho_p / rho_f) r^2 / (15 nu).
   int step(double dt);
-  /// Measured limits (docs/VALIDATION.md): with the virtual mass, rho_p / rho_f >= 0.01 and
-  /// dt <= 1 tau; without it (C = 0), rho_p / rho_f >= 1 and dt <= 2 tau.
-  double minDensityRatio() const { return virtualMass_ > 0 ? 0.01 : 1.0; }
-  double maxStepOverRelaxation() const { return virtualMass_ > 0 ? 1.0 : 2.0; }
+  /// Measured limits (docs/VALIDATION.md): explicit with the virtual mass, rho_p / rho_f >= 0.01
+  /// and dt <= 1 tau; without it (C = 0), rho_p / rho_f >= 1 and dt <= 2 tau.
+  /// Implicit update (BodyUpdate::Implicit): rho_p / rho_f >= 0.5 (0.35 blows up: the body
+  /// takes the change of the fluid inside it times rho_f / rho_p) and dt <= 8 tau (within
+  /// 0.1 %; 16 tau is 6.6 % off).
+  double minDensityRatio() const {
+    if (update_ == BodyUpdate::Implicit) return 0.5;
+    return virtualMass_ > 0 ? 0.01 : 1.0;
+  }
+  double maxStepOverRelaxation() const {
+    if (update_ == BodyUpdate::Implicit) return 8.0;
+    return virtualMass_ > 0 ? 1.0 : 2.0;
+  }
 
   /// Each body's hydrodynamic load: the forcing's, plus for a static body whose inside is left
   /// out of the fluid grid the pressure on the walls of that core (StaticWalls.h).
@@ -87,6 +109,7 @@ class CoupledSystem {
   dem::DemSystem& dem_;
   double density_;
   double virtualMass_;
+  BodyUpdate update_;
   ImmersedBoundary ib_;
   /// a* and alpha* of each body: the accelerations its last load gave (world frame).
   std::vector<Vec3> acceleration_, angularAcceleration_;

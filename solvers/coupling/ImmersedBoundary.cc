@@ -246,21 +246,25 @@ double ImmersedBoundary::sample(const FaceField& u, int a, const Vec3& x) const 
   return weight > 0 ? sum / weight : 0.0;
 }
 
-std::vector<double> ImmersedBoundary::targets(const FaceField& u, int a, const ImmersedBody& body,
-                                              const std::vector<CoveredFace>& faces) const {
+std::vector<ImmersedBoundary::Target> ImmersedBoundary::targets(
+    const FaceField& u, int a, const ImmersedBody& body,
+    const std::vector<CoveredFace>& faces) const {
   // Fluid probes at s1 = 1.5 h and s2 = 2.5 h from the surface along the normal; the target is the
   // quadratic through U (s = 0), u(s1) and u(s2). Measured (docs/VALIDATION.md), ten Cate E4 at
   // 6 / 8 cells per diameter: -10.7 / -8.1 % linear (probe at 1.5 h), -8.3 / -6.5 % quadratic;
   // fixed sphere at Re 20: C_D 2.7 points closer to the correlations; Stokes array K -1.5 %.
   const double h = mac_.voxelSize(), s1 = 1.5 * h, s2 = 2.5 * h;
-  std::vector<double> t(faces.size());
+  std::vector<Target> t(faces.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, faces.size(), 1024),
                     [&](const tbb::blocked_range<size_t>& range) {
     for (size_t f = range.begin(); f != range.end(); ++f) {
       const CoveredFace& cf = faces[f];
-      const Vec3 x = body.pose.position_m + Vec3(cf.r[0], cf.r[1], cf.r[2]);
+      const Vec3 r(cf.r[0], cf.r[1], cf.r[2]);
+      const Vec3 x = body.pose.position_m + r;
+      Target& out = t[f];
       if (mode_ == ForcingMode::Volume || cf.phi <= 0) {
-        t[f] = body.at(x)[a];
+        out.value = body.at(x)[a];
+        for (int k = 0; k < 3; ++k) out.arm[k] = cf.r[k];
         continue;
       }
       const Vec3 n(cf.normal[0], cf.normal[1], cf.normal[2]);
@@ -268,10 +272,89 @@ std::vector<double> ImmersedBoundary::targets(const FaceField& u, int a, const I
       const double us = body.at(xs)[a];
       const double p = cf.phi;
       const double l1 = p * (p - s2) / (s1 * (s1 - s2)), l2 = p * (p - s1) / (s2 * (s2 - s1));
-      t[f] = us + (sample(u, a, xs + s1 * n) - us) * l1 + (sample(u, a, xs + s2 * n) - us) * l2;
+      out.value = us + (sample(u, a, xs + s1 * n) - us) * l1 + (sample(u, a, xs + s2 * n) - us) * l2;
+      out.gain = static_cast<float>(1 - l1 - l2);  // the weight of the surface value us
+      const Vec3 arm = xs - body.pose.position_m;
+      for (int k = 0; k < 3; ++k) out.arm[k] = static_cast<float>(arm[k]);
     }
   });
   return t;
+}
+
+namespace {
+/// Per-task sums of the implicit update: the load at the start-of-step targets (force, torque,
+/// per unit rho h^3) and its derivative with respect to (dU, dOmega).
+struct ImplicitSums {
+  Eigen::Matrix<double, 6, 1> load = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 6> slope = Eigen::Matrix<double, 6, 6>::Zero();
+  ImplicitSums& operator+=(const ImplicitSums& o) {
+    load += o.load;
+    slope += o.slope;
+    return *this;
+  }
+};
+}  // namespace
+
+void ImmersedBoundary::implicitUpdate(const FaceField& u, double dt, size_t b,
+                                      const ImmersedBody& body,
+                                      std::array<std::vector<Target>, 3>& target,
+                                      bool haveSource) const {
+  // The load of forceBody as a function of the targets (per unit rho h^3, times dt):
+  //   dt F = -sum du e + [sum lambda (u* + du) e - J_prev]    (e = (e_a, r x e_a)),
+  // du = w (t - u*). The bracket, the inside-fluid term, is there once a previous step is.
+  // A target shift gain (dU + dOmega x arm)_a changes dt F by -(1 - lambda) w gain e g^T dV
+  // (g = (e_a, arm x e_a)): faces wholly inside (lambda = 1) cancel, their forcing only moves
+  // momentum between the body and the fluid it holds.
+  const double h = mac_.voxelSize(), h3 = h * h * h;
+  const double inside = havePrevious_ ? 1.0 : 0.0;
+  ImplicitSums total;
+  for (int a = 0; a < 3; ++a) {
+    const std::vector<CoveredFace>& faces = covers_[b].faces[a];
+    const std::vector<Target>& ta = target[a];
+    const std::vector<double>& ua = u[a];
+    total += tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<size_t>(0, faces.size(), 1024), ImplicitSums{},
+        [&](const tbb::blocked_range<size_t>& range, ImplicitSums acc) {
+          const Vec3 ea = Vec3::Unit(a);
+          for (size_t f = range.begin(); f != range.end(); ++f) {
+            const CoveredFace& cf = faces[f];
+            const Vec3 r(cf.r[0], cf.r[1], cf.r[2]), arm(ta[f].arm[0], ta[f].arm[1], ta[f].arm[2]);
+            Eigen::Matrix<double, 6, 1> e, g;
+            e << ea, r.cross(ea);
+            g << ea, arm.cross(ea);
+            const double du = cf.weight * (ta[f].value - ua[cf.face]);
+            acc.load += (-du + inside * cf.lambda * (ua[cf.face] + du)) * e;
+            acc.slope -= (1 - inside * cf.lambda) * cf.weight * ta[f].gain * (e * g.transpose());
+          }
+          return acc;
+        },
+        [](ImplicitSums x, const ImplicitSums& y) { return x += y; });
+  }
+  // dt F(dV) = rho h^3 (load + slope dV) + dt F_source - inside J_prev; the body's equation
+  // M dV = dt (F(dV) + F_ext) is solved for dV.
+  Eigen::Matrix<double, 6, 1> rhs = density_ * h3 * total.load;
+  for (int k = 0; k < 3; ++k) {
+    rhs[k] += dt * body.dynamics.force[k];
+    rhs[3 + k] += dt * body.dynamics.torque[k];
+    if (havePrevious_) {
+      rhs[k] -= insideMomentum_[b][k];
+      rhs[3 + k] -= insideMomentum_[b][3 + k];
+    }
+    if (haveSource) {
+      rhs[k] += dt * sourceLoads_[b].force[k];
+      rhs[3 + k] += dt * sourceLoads_[b].torque[k];
+    }
+  }
+  Eigen::Matrix<double, 6, 6> system = -density_ * h3 * total.slope;
+  system.topLeftCorner<3, 3>() += body.dynamics.mass * Eigen::Matrix3d::Identity();
+  system.bottomRightCorner<3, 3>() += body.dynamics.inertia;
+  const Eigen::Matrix<double, 6, 1> dv = system.partialPivLu().solve(rhs);
+  const Vec3 dU = dv.head<3>(), dOmega = dv.tail<3>();
+  for (int a = 0; a < 3; ++a)
+    for (Target& t : target[a]) {
+      const Vec3 arm(t.arm[0], t.arm[1], t.arm[2]);
+      t.value += t.gain * (dU + dOmega.cross(arm))[a];
+    }
 }
 
 void ImmersedBoundary::addSource(FaceField& rhs, double dt) {
@@ -314,7 +397,7 @@ void ImmersedBoundary::scatterSources(bool set) {
 }
 
 HydroLoad ImmersedBoundary::forceBody(FaceField& u, double dt, size_t b,
-                                      const std::array<std::vector<double>, 3>& target,
+                                      const std::array<std::vector<Target>, 3>& target,
                                       bool haveSource,
                                       std::array<std::vector<SourceFace>, 3>& next,
                                       std::array<double, 6>& inside) const {
@@ -332,7 +415,7 @@ HydroLoad ImmersedBoundary::forceBody(FaceField& u, double dt, size_t b,
           for (size_t f = range.begin(); f != range.end(); ++f) {
             const CoveredFace& cf = faces[f];
             const Vec3 r(cf.r[0], cf.r[1], cf.r[2]);
-            const double du = cf.weight * (target[a][f] - ua[cf.face]);
+            const double du = cf.weight * (target[a][f].value - ua[cf.face]);
             ua[cf.face] += du;
             const double m = cf.lambda * ua[cf.face];
             // This body's own carried-over source at the face (a face that changed owner
@@ -390,13 +473,16 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
   // 1. The targets of every body from the field before any forcing of this step: no body sees
   //    another's forcing, so the result does not depend on the order of the bodies, and the
   //    bodies can then be forced in parallel (each owns its faces, assignSharedFaces).
-  std::vector<std::array<std::vector<double>, 3>> target(bodies.size());
+  std::vector<std::array<std::vector<Target>, 3>> target(bodies.size());
   tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) {
     for (int a = 0; a < 3; ++a) target[b][a] = targets(u, a, bodies[b], covers_[b].faces[a]);
   });
   // 2. The carried-over sources by face, with their owners; 3. the forcing, bodies in parallel.
   if (haveSource) scatterSources(true);
+  // Bodies with dynamics are forced towards the velocities they will have after the step
+  // (implicitUpdate), which reads only their own faces.
   tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) {
+    if (bodies[b].dynamics.mass > 0) implicitUpdate(u, dt, b, bodies[b], target[b], haveSource);
     loads_[b] = forceBody(u, dt, b, target[b], haveSource, next[b], inside[b]);
   });
   if (haveSource) scatterSources(false);

@@ -50,6 +50,15 @@ struct ImmersedBody {
   RigidPose pose;
   Vec3 velocity = Vec3::Zero();         ///< of the centre, m/s
   Vec3 angularVelocity = Vec3::Zero();  ///< world frame, rad/s
+  /// For the implicit body update (ImmersedBoundary::applyForcing): the body's mass (kg; 0, the
+  /// default, forces towards the velocities above as given), its inertia tensor in the world
+  /// frame, and the non-hydrodynamic force and torque held over the step (weight less
+  /// buoyancy). Contacts act afterwards, in the DEM.
+  struct Dynamics {
+    double mass = 0;
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  } dynamics;
   Vec3 at(const Vec3& world) const {
     return velocity + angularVelocity.cross(world - pose.position_m);
   }
@@ -137,9 +146,25 @@ class ImmersedBoundary {
   /// Gives each face covered by several bodies to one of them (see the .cc).
   void assignSharedFaces();
 
+  /// Target velocity of a covered face and how it moves with the body's velocity: a change
+  /// (dU, dOmega) moves it by gain (dU + dOmega x arm)_a (gain 1 and arm r inside the surface;
+  /// outside, the weight of the surface point in the interpolation, and its arm).
+  struct Target {
+    double value = 0;
+    float gain = 1;
+    float arm[3] = {0, 0, 0};
+  };
   /// Target velocities of body b's covered faces of component a (reads u only).
-  std::vector<double> targets(const FaceField& u, int a, const ImmersedBody& body,
+  std::vector<Target> targets(const FaceField& u, int a, const ImmersedBody& body,
                               const std::vector<CoveredFace>& faces) const;
+  /// Implicit body update: the change (dU, dOmega) of body b's velocities over the step for
+  /// which its equation of motion, m dU / dt = F(U + dU) + F_ext (likewise the rotation), holds
+  /// with the load F that forcing towards the new velocities gives. F is affine in the change
+  /// (the targets are), so this is one 6 x 6 solve; the targets are then shifted by it. Forcing
+  /// towards the velocity the body has at the end of the step, instead of the one it had at the
+  /// start, removes the explicit update's one-step lag between fluid and body.
+  void implicitUpdate(const FaceField& u, double dt, size_t b, const ImmersedBody& body,
+                      std::array<std::vector<Target>, 3>& target, bool haveSource) const;
   /// Component a of u at a world point, trilinear over the a-faces (missing faces dropped).
   double sample(const FaceField& u, int a, const Vec3& x) const;
 
@@ -165,7 +190,7 @@ class ImmersedBoundary {
   /// Forces body b's faces towards its targets; returns its load, fills its next sources and
   /// its inside momentum (linear, angular).
   HydroLoad forceBody(FaceField& u, double dt, size_t b,
-                      const std::array<std::vector<double>, 3>& target, bool haveSource,
+                      const std::array<std::vector<Target>, 3>& target, bool haveSource,
                       std::array<std::vector<SourceFace>, 3>& next,
                       std::array<double, 6>& inside) const;
   std::vector<HydroLoad> sourceLoads_;  ///< load of the carried-over source this step

@@ -62,7 +62,9 @@ SpinResult runSpin(double cellsPerDiameter, double gapInD, double offsetInD, dou
   const double xFraction = std::getenv("HFDIB_SPIN_X") ? std::atof(std::getenv("HFDIB_SPIN_X")) : 0.5;
   const Vec3 x0(xFraction * L, 0.5 * L, 0.5 * L + offsetInD * D);
   dem.addBody(shape, mat, x0, dem::Quat::Identity());
-  CoupledSystem coupled(fluid, dem, 1.0);
+  const BodyUpdate update =
+      std::getenv("HFDIB_SPIN_IMPLICIT") ? BodyUpdate::Implicit : BodyUpdate::Explicit;
+  CoupledSystem coupled(fluid, dem, 1.0, CoupledSystem::kDefaultVirtualMass, update);
   // The rotational relaxation time of the sphere is I / (8 pi mu R^3) = R^2 / (15 nu); the
   // explicit coupling needs dt below it: dt = R^2 / (60 nu).
   const double dtFraction = std::getenv("HFDIB_SPIN_DTF") ? std::atof(std::getenv("HFDIB_SPIN_DTF")) : 0.25;
@@ -180,6 +182,39 @@ TEST(CouetteSphere, LongStepIsRefused) {
   setenv("HFDIB_SPIN_DTF", "4", 1);
   EXPECT_THROW(runSpin(8, 4, 0, 0.1), SimulationError);
   unsetenv("HFDIB_SPIN_DTF");
+}
+
+// The implicit body update (BodyUpdate::Implicit, coupling.body_update = "implicit") forces
+// the fluid towards the velocity the sphere has at the end of the step. The explicit update
+// is 29 % off at 1.5 tau and blows up at 2 tau; the implicit one is measured within 0.1 % up to
+// 8 tau (6.6 % off at 16 tau). Here: 4 tau, 16 times the explicit case's step. Tolerance: the
+// issue's 2 %, as above.
+TEST(CouetteSphere, ImplicitUpdateTakesLongSteps) {
+  setenv("HFDIB_SPIN_IMPLICIT", "1", 1);
+  setenv("HFDIB_SPIN_DTF", "4", 1);
+  const SpinResult r = runSpin(8, 4, 0, 2.0);
+  unsetenv("HFDIB_SPIN_DTF");
+  unsetenv("HFDIB_SPIN_IMPLICIT");
+  fmt::print("implicit update, dt = 4 tau: omega_y / (gamma/2) = {:.5f}, drift {:.2e} D, {} steps, "
+             "{:.1f} s\n", r.spinRatio, r.drift, r.steps, r.seconds);
+  const bool ok = std::abs(r.spinRatio - 1) <= 0.02;
+  test::recordValidation("ib_couette_sphere_implicit_4tau", "spin_over_half_shear", r.spinRatio,
+                         1.0, 0.02, "-", ok);
+  EXPECT_TRUE(ok);
+  EXPECT_LE(r.drift, 1e-3);
+}
+
+// The implicit update's limits: rho_p / rho_f = 0.35 blows up (0.5 is stable) and 16 tau is
+// 6.6 % off; both are refused up front.
+TEST(CouetteSphere, ImplicitUpdateRefusesLightBodiesAndLongSteps) {
+  setenv("HFDIB_SPIN_IMPLICIT", "1", 1);
+  setenv("HFDIB_SPIN_RHO", "0.35", 1);
+  EXPECT_THROW(runSpin(8, 4, 0, 0.1), InputError);
+  unsetenv("HFDIB_SPIN_RHO");
+  setenv("HFDIB_SPIN_DTF", "12", 1);
+  EXPECT_THROW(runSpin(8, 4, 0, 0.1), SimulationError);
+  unsetenv("HFDIB_SPIN_DTF");
+  unsetenv("HFDIB_SPIN_IMPLICIT");
 }
 
 }  // namespace
