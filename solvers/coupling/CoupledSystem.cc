@@ -48,6 +48,11 @@ void CoupledSystem::syncBodies() {
     d.mass = b.mass;
     d.inertia = R * b.principalInertia.asDiagonal() * R.transpose();
     d.force = (b.mass - density_ * dem_.shapes()[b.shape].volume) * dem_.gravity();
+    // Euler's equations in the world frame, I dOmega/dt = T - Omega x (I Omega): the DEM
+    // integrates the angular momentum, so without the gyroscopic term a non-spherical body's
+    // target spin would differ from the DEM's by O(dt Omega^2) (zero for a sphere).
+    const Vec3 omega = b.angularVelocity();
+    d.torque = -omega.cross(d.inertia * omega);
   }
 }
 

@@ -48,11 +48,26 @@ struct BodyDistance {
 
 constexpr double kNotDeep = 1e300;
 
+/// kappa_1 + kappa_2 of one fluid cell, taken once at its centre when a face first needs it:
+/// the curvature changes by O(h / R) over the cell and enters lambda only through the plane
+/// shift kappa h^2 / 24, so one stencil serves the cell's three faces (a third of the lookups).
+struct CellCurvature {
+  const BodyDistance& field;
+  Vec3 centreBody;
+  double delta;
+  double value = std::numeric_limits<double>::quiet_NaN();
+  double get() {
+    if (std::isnan(value)) value = field.curvatureSum(centreBody, delta);
+    return value;
+  }
+};
+
 /// lambda, weight, phi, normal and arm of the face at x (false: not covered). deepPhi: the
 /// cell-centre distance when the whole cell is inside the body (lambda = 1, no lookup), else
-/// kNotDeep. delta: the level-set voxel (curvature stencil).
+/// kNotDeep. curvature: the face's cell (see CellCurvature).
 bool classifyFace(const BodyDistance& field, const ImmersedBody& body, const Vec3& x,
-                  double deepPhi, double h, double delta, ForcingMode mode, CoveredFace* f) {
+                  double deepPhi, double h, CellCurvature& curvature, ForcingMode mode,
+                  CoveredFace* f) {
   const double reach = 0.5 * std::sqrt(3.0) * h;
   double phi = deepPhi, lambda = 1;
   Vec3 n = Vec3::UnitX();  // used for faces outside the surface only
@@ -63,8 +78,7 @@ bool classifyFace(const BodyDistance& field, const ImmersedBody& body, const Vec
     const double norm = g.norm();
     if (norm > 0) n = body.pose.rotation * g / norm;
     if (phi > -reach) {
-      const double kappa = field.curvatureSum(body.pose.toBody(x), delta);
-      lambda = planeCutFraction(n, phi + kappa * h * h / 24, h);
+      lambda = planeCutFraction(n, phi + curvature.get() * h * h / 24, h);
     }
   }
   const double weight = mode == ForcingMode::Volume ? lambda
@@ -154,12 +168,13 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
         const double phiCentre = field.distance(body.pose.toBody(centre));
         if (phiCentre >= reach + 0.5 * h) continue;
         const bool deep = phiCentre <= -reach - 0.5 * h;
+        CellCurvature curvature{field, body.pose.toBody(centre), delta};
         for (int a = 0; a < 3; ++a) {
           if (mac_.kind(a)[c] != kUnknown) continue;
           Vec3 x = centre;
           x[a] -= 0.5 * h;
           CoveredFace f;
-          if (classifyFace(field, body, x, deep ? phiCentre : kNotDeep, h, delta, mode_, &f)) {
+          if (classifyFace(field, body, x, deep ? phiCentre : kNotDeep, h, curvature, mode_, &f)) {
             f.face = c;
             slabs[s].faces[a].push_back(f);
           }
@@ -351,10 +366,14 @@ void ImmersedBoundary::implicitUpdate(const FaceField& u, double dt, size_t b,
   const Eigen::Matrix<double, 6, 1> dv = system.partialPivLu().solve(rhs);
   const Vec3 dU = dv.head<3>(), dOmega = dv.tail<3>();
   for (int a = 0; a < 3; ++a)
-    for (Target& t : target[a]) {
-      const Vec3 arm(t.arm[0], t.arm[1], t.arm[2]);
-      t.value += t.gain * (dU + dOmega.cross(arm))[a];
-    }
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, target[a].size(), 4096),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        for (size_t f = range.begin(); f != range.end(); ++f) {
+                          Target& t = target[a][f];
+                          const Vec3 arm(t.arm[0], t.arm[1], t.arm[2]);
+                          t.value += t.gain * (dU + dOmega.cross(arm))[a];
+                        }
+                      });
 }
 
 void ImmersedBoundary::addSource(FaceField& rhs, double dt) {

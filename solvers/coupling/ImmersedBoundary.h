@@ -10,8 +10,10 @@
 // by the mean curvature: over the cell's cross-section the surface departs from its tangent plane
 // by (kappa_1 y_1^2 + kappa_2 y_2^2) / 2, on average (kappa_1 + kappa_2) h^2 / 24 towards the
 // solid, so phi is replaced by phi + (kappa_1 + kappa_2) h^2 / 24 (kappa_1 + kappa_2 = Laplacian
-// of phi). Without the shift a sphere's volume is over-estimated by (h/R)^2 / 4 (1.6 % at 8
-// cells per diameter, measured); with it, see tests/solvers/coupling/test_indicator.cc. Faces with phi > sqrt(3)/2 h are skipped (lambda = 0), phi < -sqrt(3)/2 h give 1.
+// of phi, taken once per fluid cell at its centre for its three faces). Without the shift a
+// sphere's volume is over-estimated by (h/R)^2 / 4 (1.6 % at 8 cells per diameter, measured);
+// with it, see tests/solvers/coupling/test_indicator.cc. Faces with phi > sqrt(3)/2 h are
+// skipped (lambda = 0), phi < -sqrt(3)/2 h give 1.
 // The body's level set must have a narrow band at least that wide (checked).
 //
 // Forcing (applyForcing, after the viscous predictor, before the projection): each covered face
