@@ -48,7 +48,8 @@ void declareCoupledParameters(ParameterSet& p) {
                 "volume-equivalent radius). Steps above 1 of it (2 with coupling.virtual_mass = "
                 "0, 8 with coupling.body_update = \"implicit\") are unstable or inaccurate and "
                 "refused (a fixed time.dt_fixed there is an input error); the validation cases "
-                "use 0.25, the rheometer 0.5.");
+                "use 0.25, the rheometer 0.5 (2 is stable there with the implicit update but "
+                "16 % low in eta_r at phi = 0.3).");
   p.declareBool("coupling.static_cells_inactive", true,
                 "Coupled runs: cells deeper than 1.5 fluid cells inside a fixed body are left out of "
                 "the fluid grid (no unknowns; the band around its surface keeps lambda and the "
