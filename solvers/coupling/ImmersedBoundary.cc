@@ -165,10 +165,11 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
         // The cell's three faces lie within h/2 of its centre and phi is 1-Lipschitz: one lookup
         // decides cells wholly outside the band, or wholly inside the body (lambda = 1).
         const Vec3 centre((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h);
-        const double phiCentre = field.distance(body.pose.toBody(centre));
+        const Vec3 centreBody = body.pose.toBody(centre);
+        const double phiCentre = field.distance(centreBody);
         if (phiCentre >= reach + 0.5 * h) continue;
         const bool deep = phiCentre <= -reach - 0.5 * h;
-        CellCurvature curvature{field, body.pose.toBody(centre), delta};
+        CellCurvature curvature{field, centreBody, delta};
         for (int a = 0; a < 3; ++a) {
           if (mac_.kind(a)[c] != kUnknown) continue;
           Vec3 x = centre;
