@@ -13,6 +13,7 @@ add_library(hfdib_solvers
   amr/AdaptiveRun.cc
   amr/Regrid.cc
   coupling/ImmersedBoundary.cc
+  coupling/ImplicitUpdate.cc
   coupling/StaticWalls.cc
   coupling/CoupledSystem.cc
   RunLoop.cc

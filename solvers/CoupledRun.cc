@@ -184,10 +184,15 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
   checkNoFluidGravity(p, r.fc);
   r.dem = std::make_unique<dem::DemCase>(p, fs::path(options.caseSource).parent_path().string(),
                                          couplingShapes(r.fc.voxelSize));
+  // Sub-grid lubrication: solved with the bodies' equations under the implicit update
+  // (CoupledSystem::setLubrication), in the DEM's sub-steps under the explicit one.
+  const bool implicit = p.getString("coupling.body_update") == "implicit";
+  dem::LubricationOptions lubrication;
   if (p.getBool("coupling.lubrication"))
-    r.dem->system().setLubrication({r.fc.density * r.fc.viscosity,
-                                    p.getReal("coupling.lubrication_cutoff") * r.fc.voxelSize,
-                                    p.getReal("coupling.lubrication_min_gap")});
+    lubrication = {r.fc.density * r.fc.viscosity,
+                   p.getReal("coupling.lubrication_cutoff") * r.fc.voxelSize,
+                   p.getReal("coupling.lubrication_min_gap")};
+  if (!implicit) r.dem->system().setLubrication(lubrication);
   if (hooks.placeBodies) hooks.placeBodies(*r.dem);
   checkGeometry(p, r);
   if (p.getBool("coupling.static_cells_inactive")) {
@@ -204,8 +209,8 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
                   r.fluid->topology().fluidCount());
   r.coupled = std::make_unique<coupling::CoupledSystem>(
       *r.fluid, r.dem->system(), r.fc.density, p.getReal("coupling.virtual_mass"),
-      p.getString("coupling.body_update") == "implicit" ? coupling::BodyUpdate::Implicit
-                                                          : coupling::BodyUpdate::Explicit);
+      implicit ? coupling::BodyUpdate::Implicit : coupling::BodyUpdate::Explicit);
+  if (implicit) r.coupled->setLubrication(lubrication);
   if (r.cc.relaxationFraction > r.coupled->maxStepOverRelaxation())
     throw InputError(fmt::format(
         "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "

@@ -56,6 +56,32 @@ void CoupledSystem::syncBodies() {
   }
 }
 
+void CoupledSystem::setLubrication(const dem::LubricationOptions& options) {
+  if (options.enabled() && update_ != BodyUpdate::Implicit)
+    throw InputError("coupling.lubrication in the coupling's solve needs coupling.body_update = "
+                     "\"implicit\" (the explicit update integrates it in the DEM's sub-steps)");
+  lubrication_ = options;
+}
+
+void CoupledSystem::linkBodies() {
+  const std::vector<dem::LubricationLink> found = dem_.lubricationLinks(lubrication_);
+  std::vector<ImmersedBoundary::Link> links;
+  links.reserve(found.size());
+  const auto& bodies = dem_.bodies();
+  for (const dem::LubricationLink& f : found) {
+    ImmersedBoundary::Link l;
+    l.a = f.a;
+    l.b = f.b;  // -1: a wall (at rest along its normal: the rheometer's plates slide)
+    l.normal = f.normal;
+    l.damping = f.damping;
+    l.armA = f.point - bodies[f.a].state.position;
+    if (f.b >= 0) l.armB = f.point - (bodies[f.b].state.position + f.shift);
+    links.push_back(l);
+  }
+  linkCount_ = links.size();
+  ib_.setLinks(std::move(links));
+}
+
 double CoupledSystem::relaxationTime(size_t i) const {
   const double nu = fluid_.fluidCase().viscosity;
   if (nu <= 0) return 1e300;
@@ -104,6 +130,7 @@ int CoupledSystem::step(double dt) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   syncBodies();
+  if (lubrication_.enabled()) linkBodies();
   ib_.project(bodies_);
   timings_.indicatorSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
   try {

@@ -89,6 +89,18 @@ class CoupledSystem {
   /// at most a fraction of a cell per fluid step).
   double bodyCourant(double dt) const;
   const CoupledTimings& timings() const { return timings_; }
+  /// Sub-grid lubrication with the implicit update (BodyUpdate::Implicit only; the explicit
+  /// update leaves it to the DEM's sub-steps, DemSystem::setLubrication): each step the DEM's
+  /// near-contacts at the start-of-step poses become links whose squeeze forces at the
+  /// end-of-step velocities are solved with the bodies' equations (ImmersedBoundary::Link) and
+  /// are part of the hydrodynamic load handed to the DEM and of the stresslets. Held in the DEM's
+  /// sub-steps, the fluid and the bodies agree on the velocity the lubrication gives; in the
+  /// sub-steps (explicit, 0.5 m / c per sub-step) they did not, and at phi = 0.4 the bodies
+  /// rattled at the step's frequency (a two-step oscillation, spins 100 x gamma/2).
+  void setLubrication(const dem::LubricationOptions& options);
+  const dem::LubricationOptions& lubrication() const { return lubrication_; }
+  /// Links of the last step.
+  size_t lubricationLinkCount() const { return linkCount_; }
   /// The checks step(dt) makes before advancing (see step); callable up front, e.g. to reject a
   /// case before anything is written.
   void checkStability(double dt) const;
@@ -117,6 +129,10 @@ class CoupledSystem {
   std::unique_ptr<StaticWalls> walls_;  // the cores of static bodies (none unless carved)
   std::vector<HydroLoad> loads_;
   CoupledTimings timings_;
+  dem::LubricationOptions lubrication_;
+  size_t linkCount_ = 0;
+  /// The DEM's lubrication links at the current poses, for the immersed boundary.
+  void linkBodies();
 };
 
 }  // namespace hfdib::coupling

@@ -297,86 +297,6 @@ std::vector<ImmersedBoundary::Target> ImmersedBoundary::targets(
   return t;
 }
 
-namespace {
-/// Per-task sums of the implicit update: the load at the start-of-step targets (force, torque,
-/// per unit rho h^3) and its derivative with respect to (dU, dOmega).
-struct ImplicitSums {
-  Eigen::Matrix<double, 6, 1> load = Eigen::Matrix<double, 6, 1>::Zero();
-  Eigen::Matrix<double, 6, 6> slope = Eigen::Matrix<double, 6, 6>::Zero();
-  ImplicitSums& operator+=(const ImplicitSums& o) {
-    load += o.load;
-    slope += o.slope;
-    return *this;
-  }
-};
-}  // namespace
-
-void ImmersedBoundary::implicitUpdate(const FaceField& u, double dt, size_t b,
-                                      const ImmersedBody& body,
-                                      std::array<std::vector<Target>, 3>& target,
-                                      bool haveSource) const {
-  // The load of forceBody as a function of the targets (per unit rho h^3, times dt):
-  //   dt F = -sum du e + [sum lambda (u* + du) e - J_prev]    (e = (e_a, r x e_a)),
-  // du = w (t - u*). The bracket, the inside-fluid term, is there once a previous step is.
-  // A target shift gain (dU + dOmega x arm)_a changes dt F by -(1 - lambda) w gain e g^T dV
-  // (g = (e_a, arm x e_a)): faces wholly inside (lambda = 1) cancel, their forcing only moves
-  // momentum between the body and the fluid it holds.
-  const double h = mac_.voxelSize(), h3 = h * h * h;
-  const double inside = havePrevious_ ? 1.0 : 0.0;
-  ImplicitSums total;
-  for (int a = 0; a < 3; ++a) {
-    const std::vector<CoveredFace>& faces = covers_[b].faces[a];
-    const std::vector<Target>& ta = target[a];
-    const std::vector<double>& ua = u[a];
-    total += tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<size_t>(0, faces.size(), 1024), ImplicitSums{},
-        [&](const tbb::blocked_range<size_t>& range, ImplicitSums acc) {
-          const Vec3 ea = Vec3::Unit(a);
-          for (size_t f = range.begin(); f != range.end(); ++f) {
-            const CoveredFace& cf = faces[f];
-            const Vec3 r(cf.r[0], cf.r[1], cf.r[2]), arm(ta[f].arm[0], ta[f].arm[1], ta[f].arm[2]);
-            Eigen::Matrix<double, 6, 1> e, g;
-            e << ea, r.cross(ea);
-            g << ea, arm.cross(ea);
-            const double du = cf.weight * (ta[f].value - ua[cf.face]);
-            acc.load += (-du + inside * cf.lambda * (ua[cf.face] + du)) * e;
-            acc.slope -= (1 - inside * cf.lambda) * cf.weight * ta[f].gain * (e * g.transpose());
-          }
-          return acc;
-        },
-        [](ImplicitSums x, const ImplicitSums& y) { return x += y; });
-  }
-  // dt F(dV) = rho h^3 (load + slope dV) + dt F_source - inside J_prev; the body's equation
-  // M dV = dt (F(dV) + F_ext) is solved for dV.
-  Eigen::Matrix<double, 6, 1> rhs = density_ * h3 * total.load;
-  for (int k = 0; k < 3; ++k) {
-    rhs[k] += dt * body.dynamics.force[k];
-    rhs[3 + k] += dt * body.dynamics.torque[k];
-    if (havePrevious_) {
-      rhs[k] -= insideMomentum_[b][k];
-      rhs[3 + k] -= insideMomentum_[b][3 + k];
-    }
-    if (haveSource) {
-      rhs[k] += dt * sourceLoads_[b].force[k];
-      rhs[3 + k] += dt * sourceLoads_[b].torque[k];
-    }
-  }
-  Eigen::Matrix<double, 6, 6> system = -density_ * h3 * total.slope;
-  system.topLeftCorner<3, 3>() += body.dynamics.mass * Eigen::Matrix3d::Identity();
-  system.bottomRightCorner<3, 3>() += body.dynamics.inertia;
-  const Eigen::Matrix<double, 6, 1> dv = system.partialPivLu().solve(rhs);
-  const Vec3 dU = dv.head<3>(), dOmega = dv.tail<3>();
-  for (int a = 0; a < 3; ++a)
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, target[a].size(), 4096),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                        for (size_t f = range.begin(); f != range.end(); ++f) {
-                          Target& t = target[a][f];
-                          const Vec3 arm(t.arm[0], t.arm[1], t.arm[2]);
-                          t.value += t.gain * (dU + dOmega.cross(arm))[a];
-                        }
-                      });
-}
-
 void ImmersedBoundary::addSource(FaceField& rhs, double dt) {
   const double h = mac_.voxelSize(), h3 = h * h * h;
   sourceLoads_.assign(sources_.size(), {});
@@ -500,11 +420,27 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
   // 2. The carried-over sources by face, with their owners; 3. the forcing, bodies in parallel.
   if (haveSource) scatterSources(true);
   // Bodies with dynamics are forced towards the velocities they will have after the step
-  // (implicitUpdate), which reads only their own faces.
+  // (ImplicitUpdate.cc): each body's equation reads only its own faces; they are solved alone,
+  // or together where lubrication links join them.
+  const bool anyDynamics = std::any_of(bodies.begin(), bodies.end(),
+                                       [](const ImmersedBody& b) { return b.dynamics.mass > 0; });
+  if (anyDynamics) {
+    std::vector<BodyEquation> equations(bodies.size());
+    tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) {
+      if (bodies[b].dynamics.mass > 0)
+        equations[b] = bodyEquation(u, dt, b, bodies[b], target[b], haveSource);
+    });
+    velocityChange_ = solveBodies(equations, bodies, dt);
+    tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) {
+      shiftTargets(target[b], velocityChange_[b]);
+    });
+  } else {
+    velocityChange_.assign(bodies.size(), Vec6::Zero());
+  }
   tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) {
-    if (bodies[b].dynamics.mass > 0) implicitUpdate(u, dt, b, bodies[b], target[b], haveSource);
     loads_[b] = forceBody(u, dt, b, target[b], haveSource, next[b], inside[b]);
   });
+  if (anyDynamics) addLinkLoads(bodies);
   if (haveSource) scatterSources(false);
   sources_ = std::move(next);
   sourceLoads_.clear();

@@ -138,6 +138,21 @@ class ImmersedBoundary {
   /// then the bodies are forced in parallel: the result does not depend on their order.
   void applyForcing(FaceField& u, double dt, const std::vector<ImmersedBody>& bodies);
 
+  /// A sub-grid lubrication link (solvers/dem/Lubrication.h) between body a and body b (-1: a
+  /// wall at rest): unit normal from a to b, damping c = dF/dv_n (N s/m), and the arms from each
+  /// centre to the point of the force. Its force on b is -c n n^T (U_b - U_a), none on the
+  /// rotation (as between spheres). With the implicit update the links' forces at the
+  /// end-of-step velocities are solved together with the bodies' equations (backward Euler:
+  /// stable for any c dt / m) and added to the loads; a body without dynamics keeps its given
+  /// velocity. Set before each step; ignored without dynamics.
+  struct Link {
+    int a = 0, b = -1;
+    Vec3 normal = Vec3::UnitZ();
+    Vec3 armA = Vec3::Zero(), armB = Vec3::Zero();
+    double damping = 0;
+  };
+  void setLinks(std::vector<Link> links) { links_ = std::move(links); }
+
   const std::vector<BodyCover>& covers() const { return covers_; }
   const std::vector<HydroLoad>& loads() const { return loads_; }
   /// sum lambda h^3 over the faces of component a: the body's volume as the grid sees it, m^3.
@@ -159,14 +174,28 @@ class ImmersedBoundary {
   /// Target velocities of body b's covered faces of component a (reads u only).
   std::vector<Target> targets(const FaceField& u, int a, const ImmersedBody& body,
                               const std::vector<CoveredFace>& faces) const;
-  /// Implicit body update: the change (dU, dOmega) of body b's velocities over the step for
-  /// which its equation of motion, m dU / dt = F(U + dU) + F_ext (likewise the rotation), holds
-  /// with the load F that forcing towards the new velocities gives. F is affine in the change
-  /// (the targets are), so this is one 6 x 6 solve; the targets are then shifted by it. Forcing
-  /// towards the velocity the body has at the end of the step, instead of the one it had at the
-  /// start, removes the explicit update's one-step lag between fluid and body.
-  void implicitUpdate(const FaceField& u, double dt, size_t b, const ImmersedBody& body,
-                      std::array<std::vector<Target>, 3>& target, bool haveSource) const;
+  /// Implicit body update (ImplicitUpdate.cc): the change dV = (dU, dOmega) of body b's
+  /// velocities over the step for which its equation of motion, m dU / dt = F(U + dU) + F_ext
+  /// (likewise the rotation), holds with the load F that forcing towards the new velocities
+  /// gives. F is affine in the change (the targets are): system dV = rhs, 6 x 6 per body.
+  /// Forcing towards the velocity the body has at the end of the step, instead of the one it
+  /// had at the start, removes the explicit update's one-step lag between fluid and body.
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  struct BodyEquation {
+    Eigen::Matrix<double, 6, 6> system = Eigen::Matrix<double, 6, 6>::Zero();
+    Vec6 rhs = Vec6::Zero();
+  };
+  BodyEquation bodyEquation(const FaceField& u, double dt, size_t b, const ImmersedBody& body,
+                            const std::array<std::vector<Target>, 3>& target,
+                            bool haveSource) const;
+  /// dV of every body (zero without dynamics): each equation alone, or, with links, all of them
+  /// in one sparse solve with the links' damping at the end-of-step velocities.
+  std::vector<Vec6> solveBodies(const std::vector<BodyEquation>& equations,
+                                const std::vector<ImmersedBody>& bodies, double dt) const;
+  /// Moves the targets with the body: value += gain (dU + dOmega x arm)_a.
+  static void shiftTargets(std::array<std::vector<Target>, 3>& target, const Vec6& dv);
+  /// Adds the links' forces at the end-of-step velocities to loads_ (force and first moment).
+  void addLinkLoads(const std::vector<ImmersedBody>& bodies);
   /// Component a of u at a world point, trilinear over the a-faces (missing faces dropped).
   double sample(const FaceField& u, int a, const Vec3& x) const;
 
@@ -196,6 +225,8 @@ class ImmersedBoundary {
                       std::array<std::vector<SourceFace>, 3>& next,
                       std::array<double, 6>& inside) const;
   std::vector<HydroLoad> sourceLoads_;  ///< load of the carried-over source this step
+  std::vector<Link> links_;
+  std::vector<Vec6> velocityChange_;    ///< dV of each body this step (implicit update)
   bool havePrevious_ = false;
 };
 

@@ -84,7 +84,7 @@ std::vector<Motion> DemSystem::predictMotion(double dt) const {
   return motion;
 }
 
-std::vector<WorkItem> DemSystem::gatherWork(double margin) const {
+std::vector<WorkItem> DemSystem::gatherWork(double margin, PairCache& cache) const {
   const int n = static_cast<int>(bodies_.size());
   std::vector<Vec3> centres(n);
   std::vector<double> radii(n);
@@ -93,7 +93,7 @@ std::vector<WorkItem> DemSystem::gatherWork(double margin) const {
     radii[i] = shapes_[bodies_[i].shape].boundingRadius;
   }
   std::vector<WorkItem> items;
-  for (const CandidatePair& p : impl_->contactPairs.pairs(centres, radii, margin, options_.box)) {
+  for (const CandidatePair& p : cache.pairs(centres, radii, margin, options_.box)) {
     if (!bodies_[p.i].movesFreely() && !bodies_[p.j].movesFreely()) continue;
     items.push_back({p.i, p.j, -1, p.shift, historyKey(p.i, p.j, p.shiftCode)});
   }
@@ -110,32 +110,50 @@ std::vector<WorkItem> DemSystem::gatherWork(double margin) const {
   return items;
 }
 
+ItemRegions DemSystem::itemRegions(const WorkItem& item, const NarrowPhaseOptions& npo) const {
+  const RigidBody& a = bodies_[item.a];
+  const ContactShape& sa = shapes_[a.shape];
+  const PlacedBody pa{&sa, RigidPose{a.rotation(), a.state.position}, &impl_->sampler(a.shape)};
+  // Exact spheres: closed-form regions.
+  const double ra = options_.closedFormSpheres ? sa.sphereRadius : 0.0;
+  ItemRegions out;
+  if (item.wall >= 0) {
+    const Wall& wall = walls_[item.wall];
+    const int s = impl_->wallSampler[item.wall];
+    out.other = s < 0 ? DistanceField(wall.normal, wall.point)
+                      : DistanceField(impl_->sampler(s), wall.pose, wall.levelSet.voxelSize());
+    out.closedForm = ra > 0 && wall.kind == Wall::Kind::Plane;
+    out.regions = out.closedForm
+                      ? contactSpherePlane(pa.pose.position_m, ra, wall.normal, wall.point, npo)
+                      : contactBodyWall(pa, out.other, npo);
+    return out;
+  }
+  const RigidBody& b = bodies_[item.b];
+  const ContactShape& sb = shapes_[b.shape];
+  const PlacedBody pb{&sb, RigidPose{b.rotation(), b.state.position + item.shift},
+                      &impl_->sampler(b.shape)};
+  const double rb = options_.closedFormSpheres ? sb.sphereRadius : 0.0;
+  out.other = pb.field();
+  out.closedForm = ra > 0 && rb > 0;
+  out.regions = out.closedForm
+                    ? contactSphereSphere(pa.pose.position_m, ra, pb.pose.position_m, rb, npo)
+                    : contactBodyBody(pa, pb, npo);
+  return out;
+}
+
 std::vector<RegionResult> DemSystem::evaluateWork(const WorkItem& item,
                                                   const std::vector<Motion>& motion,
                                                   const NarrowPhaseOptions& npo, double dt) {
   const RigidBody& a = bodies_[item.a];
-  PlacedBody pa{&shapes_[a.shape], RigidPose{a.rotation(), a.state.position},
-                &impl_->sampler(a.shape)};
-  std::vector<ContactRegion> regions;
-  DistanceField fieldB(Vec3::UnitZ(), Vec3::Zero());
+  ItemRegions found = itemRegions(item, npo);
+  std::vector<ContactRegion>& regions = found.regions;
   Motion mb;  // walls are static
   double rB = 0, massB = 0;  // massB 0: infinite (wall, fixed or prescribed body)
   int materialB = 0;
   if (item.wall >= 0) {
-    const Wall& wall = walls_[item.wall];
-    materialB = wall.material;
-    const int s = impl_->wallSampler[item.wall];
-    const DistanceField field = s < 0 ? DistanceField(wall.normal, wall.point)
-                                      : DistanceField(impl_->sampler(s), wall.pose,
-                                                      wall.levelSet.voxelSize());
-    regions = contactBodyWall(pa, field, npo);
-    fieldB = field;
+    materialB = walls_[item.wall].material;
   } else {
     const RigidBody& b = bodies_[item.b];
-    PlacedBody pb{&shapes_[b.shape], RigidPose{b.rotation(), b.state.position + item.shift},
-                  &impl_->sampler(b.shape)};
-    regions = contactBodyBody(pa, pb, npo);
-    fieldB = pb.field();
     mb = motion[item.b];
     mb.centre += item.shift;
     rB = shapes_[b.shape].boundingRadius;
@@ -153,7 +171,11 @@ std::vector<RegionResult> DemSystem::evaluateWork(const WorkItem& item,
   std::vector<RegionResult> out;
   for (ContactRegion& r : regions) {
     HistoryEntry springs = previousSprings(old, r.point, 2 * shapes_[a.shape].spacing);
-    if (options_.lensLines > 0) lensRadius(pa.field(), fieldB, options_.lensLines, springs, r);
+    if (options_.lensLines > 0 && !found.closedForm) {
+      const PlacedBody pa{&shapes_[a.shape], RigidPose{a.rotation(), a.state.position},
+                          &impl_->sampler(a.shape)};
+      lensRadius(pa.field(), found.other, options_.lensLines, springs, r);
+    }
     const Vec3 vRel = mb.at(r.point) - motion[item.a].at(r.point);
     ContactKinematics kin;
     kin.overlap = r.overlap;
@@ -220,8 +242,8 @@ void DemSystem::sumResults(const std::vector<WorkItem>& items,
   }
 }
 
-NarrowPhaseOptions DemSystem::narrowPhaseOptions() const {
-  double range = 0, maxSpacing = 0;
+NarrowPhaseOptions DemSystem::narrowPhaseOptions(double extraRange) const {
+  double range = extraRange, maxSpacing = 0;
   for (const ContactShape& s : shapes_) maxSpacing = std::max(maxSpacing, s.spacing);
   for (const PairLaw& l : laws_) range = std::max(range, l.adhesionRange);
   if (lubrication_.enabled()) range = std::max(range, lubrication_.cutoff);
@@ -239,7 +261,7 @@ NarrowPhaseOptions DemSystem::narrowPhaseOptions() const {
 void DemSystem::computeForces(double dt) {
   const std::vector<Motion> motion = predictMotion(dt);
   const NarrowPhaseOptions npo = narrowPhaseOptions();
-  const std::vector<WorkItem> items = gatherWork(npo.margin);
+  const std::vector<WorkItem> items = gatherWork(npo.margin, impl_->contactPairs);
   stats_ = {};
   stats_.candidatePairs = items.size();
   std::vector<std::vector<RegionResult>> results(items.size());
@@ -249,6 +271,24 @@ void DemSystem::computeForces(double dt) {
   // Serial summation in item order: bitwise independent of the thread count.
   sumResults(items, results);
   if (colloids_) addColloidForces();  // DemColloid.cc
+}
+
+std::vector<LubricationLink> DemSystem::lubricationLinks(const LubricationOptions& options) const {
+  if (!options.enabled()) return {};
+  const NarrowPhaseOptions npo = narrowPhaseOptions(options.cutoff);
+  // Its own Verlet list: a wider margin than the contacts' would rebuild theirs every call.
+  const std::vector<WorkItem> items = gatherWork(npo.margin, impl_->lubricationPairs);
+  std::vector<std::vector<LubricationLink>> found(items.size());
+  tbb::parallel_for(std::size_t(0), items.size(), [&](std::size_t k) {
+    const WorkItem& item = items[k];
+    for (const ContactRegion& r : itemRegions(item, npo).regions) {
+      const double c = lubricationDampingAt(options, -r.overlap, r.effectiveRadius);
+      if (c > 0) found[k].push_back({item.a, item.b, item.wall, item.shift, r.normal, r.point, c});
+    }
+  });
+  std::vector<LubricationLink> links;  // in item order: independent of the thread count
+  for (const auto& f : found) links.insert(links.end(), f.begin(), f.end());
+  return links;
 }
 
 }  // namespace hfdib::dem

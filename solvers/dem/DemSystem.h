@@ -27,6 +27,7 @@ namespace hfdib::dem {
 
 struct Motion;
 struct WorkItem;
+struct ItemRegions;
 struct RegionResult;
 struct NarrowPhaseOptions;
 
@@ -51,6 +52,22 @@ struct DemOptions {
   /// Lines across the overlap-volume (lens) integration of each Hertzian contact, which then
   /// takes Johnson's equivalent radius from the volume (ContactLens.h); 0: mean curvatures.
   int lensLines = 0;
+  /// Exact spheres (ContactShape::sphereRadius > 0) meet each other and plane walls in closed
+  /// form (contactSphereSphere / contactSpherePlane) instead of the level-set narrow phase.
+  /// Off here (the library's tests validate the level-set path on spheres); case files turn it
+  /// on by default (dem.sphere_contact = "closed_form").
+  bool closedFormSpheres = false;
+};
+
+/// A near-contact: body a and body b (-1: wall `wall`; b's image at + shift), the unit normal
+/// from a to b, the point midway through the gap, and the damping c = dF/dv_n there (Lubrication.h), N s/m. The force
+/// on b is -c n n^T (v_b - v_a) at the point, no torque.
+struct LubricationLink {
+  int a = 0, b = -1, wall = -1;
+  Vec3 shift = Vec3::Zero();  ///< b's periodic image at x_b + shift
+  Vec3 normal = Vec3::UnitZ();
+  Vec3 point = Vec3::Zero();
+  double damping = 0;
 };
 
 struct StepStatistics {
@@ -80,6 +97,10 @@ class DemSystem {
   /// (the fluid's viscosity, a cut-off of about one cell); off by default.
   void setLubrication(const LubricationOptions& options);
   const LubricationOptions& lubrication() const { return lubrication_; }
+  /// The near-contacts across which lubrication `options` acts at the current poses (the
+  /// contacts' broad and narrow phases): for a coupled solver that integrates the lubrication
+  /// with the fluid (CoupledSystem) instead of in the DEM's sub-steps.
+  std::vector<LubricationLink> lubricationLinks(const LubricationOptions& options) const;
   const ColloidModel* colloids() const { return colloids_.get(); }
   const ColloidStatistics& colloidStatistics() const { return colloidStats_; }
   /// Rebuilds of the contact broad phase so far (its Verlet list; once per step with skin 0).
@@ -125,12 +146,15 @@ class DemSystem {
   struct Impl;
   void computeForces(double dt);
   std::vector<Motion> predictMotion(double dt) const;
-  std::vector<WorkItem> gatherWork(double margin) const;
+  /// Body pairs (from `cache`, a Verlet list) and body-wall pairs within `margin`.
+  std::vector<WorkItem> gatherWork(double margin, PairCache& cache) const;
   /// Candidate margin and refinement distance of the narrow phase (shape spacing, adhesion).
-  NarrowPhaseOptions narrowPhaseOptions() const;
+  NarrowPhaseOptions narrowPhaseOptions(double extraRange = 0) const;
   /// True when no two bodies and no body and plane wall can come within the contact margin over
   /// dt (bounded reach; no colloidal forces, no level-set walls): advance() then takes one step.
   bool contactFree(double dt) const;
+  /// The narrow phase of one work item (closed form for exact spheres, else the level sets).
+  ItemRegions itemRegions(const WorkItem& item, const NarrowPhaseOptions& options) const;
   std::vector<RegionResult> evaluateWork(const WorkItem& item, const std::vector<Motion>& motion,
                                          const NarrowPhaseOptions& options, double dt);
   void sumResults(const std::vector<WorkItem>& items,

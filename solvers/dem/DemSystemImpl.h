@@ -46,6 +46,13 @@ struct WorkItem {
   std::uint64_t key = 0;
 };
 
+/// The regions of a work item and the other side's signed distance (for the lens radius).
+struct ItemRegions {
+  std::vector<ContactRegion> regions;
+  DistanceField other{Vec3::UnitZ(), Vec3::Zero()};
+  bool closedForm = false;  // exact spheres (DemOptions::closedFormSpheres)
+};
+
 /// Velocities predicted to the end of the step (v_half + dt/2 a_old), for damping and friction.
 struct Motion {
   Vec3 velocity = Vec3::Zero(), omega = Vec3::Zero(), centre = Vec3::Zero();
@@ -59,6 +66,7 @@ struct DemSystem::Impl {
   std::vector<LevelSet> sampled;  // shapes, then level-set walls
   std::vector<int> wallSampler;   // per wall: index into sampled, or -1 (plane)
   PairCache contactPairs;         // incremental broad phase of the contacts
+  PairCache lubricationPairs;     // and of the coupling's lubrication links (DemSystem::lubricationLinks)
   PairCache colloidPairs;         // and of the colloidal forces (cut-off as margin)
 
   const LevelSetSampler& sampler(int index) {

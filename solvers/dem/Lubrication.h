@@ -26,15 +26,22 @@ struct LubricationOptions {
   bool enabled() const { return viscosity > 0 && cutoff > 0; }
 };
 
+/// The damping c = dF/dv_n (N s/m) of a surface pair at gap h (negative: in contact); 0 beyond
+/// the cut-off.
+inline double lubricationDampingAt(const LubricationOptions& o, double gap,
+                                   double effectiveRadius) {
+  if (!o.enabled() || gap >= o.cutoff || !(effectiveRadius > 0)) return 0;
+  const double h = std::max(gap, o.minGap * effectiveRadius);
+  if (h >= o.cutoff) return 0;
+  return 6 * std::numbers::pi * o.viscosity * effectiveRadius * effectiveRadius *
+         (1 / h - 1 / o.cutoff);
+}
+
 /// Force on B along the normal from A to B (positive: pushes B away) for a gap h (negative: in
 /// contact) and approach speed v_n (positive: approaching).
 inline double lubricationForce(const LubricationOptions& o, double gap, double effectiveRadius,
                                double approachSpeed) {
-  if (!o.enabled() || gap >= o.cutoff || !(effectiveRadius > 0)) return 0;
-  const double h = std::max(gap, o.minGap * effectiveRadius);
-  if (h >= o.cutoff) return 0;
-  return 6 * std::numbers::pi * o.viscosity * effectiveRadius * effectiveRadius * approachSpeed *
-         (1 / h - 1 / o.cutoff);
+  return lubricationDampingAt(o, gap, effectiveRadius) * approachSpeed;
 }
 
 /// Largest lubrication damping coefficient dF/dv_n of a surface pair (at h_min), N s/m.

@@ -374,4 +374,37 @@ std::vector<ContactRegion> contactBodyBody(const PlacedBody& a, const PlacedBody
   return out;
 }
 
+std::vector<ContactRegion> contactSphereSphere(const Vec3& centreA, double radiusA,
+                                               const Vec3& centreB, double radiusB,
+                                               const NarrowPhaseOptions& options) {
+  const Vec3 d = centreB - centreA;
+  const double distance = d.norm();
+  const double gap = distance - radiusA - radiusB;
+  if (!(gap < options.refineBelow) || !(distance > 0)) return {};
+  ContactRegion c;
+  c.normal = d / distance;
+  c.overlap = -gap;
+  c.point = centreA + (radiusA - 0.5 * c.overlap) * c.normal;
+  c.effectiveRadius = radiusA * radiusB / (radiusA + radiusB);
+  c.radiusCap = 4 * std::min(radiusA, radiusB);
+  c.points = 1;
+  return {c};
+}
+
+std::vector<ContactRegion> contactSpherePlane(const Vec3& centre, double radius,
+                                              const Vec3& normal, const Vec3& point,
+                                              const NarrowPhaseOptions& options) {
+  const Vec3 n = normal.normalized();
+  const double gap = n.dot(centre - point) - radius;
+  if (!(gap < options.refineBelow)) return {};
+  ContactRegion c;
+  c.normal = -n;  // from the body into the wall
+  c.overlap = -gap;
+  c.point = centre + (radius - 0.5 * c.overlap) * c.normal;
+  c.effectiveRadius = radius;
+  c.radiusCap = 4 * radius;
+  c.points = 1;
+  return {c};
+}
+
 }  // namespace hfdib::dem

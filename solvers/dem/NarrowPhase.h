@@ -82,6 +82,19 @@ struct PlacedBody {
   }
 };
 
+/// Closed forms for exact spheres (DemOptions::closedFormSpheres): the region of two spheres
+/// lies on their line of centres, overlap = r_a + r_b - |x_b - x_a|, the point midway through
+/// the overlap, R* = r_a r_b / (r_a + r_b); a sphere on a plane has R* = r. Reported, like the
+/// level-set regions, when the gap is below options.refineBelow. They replace the surface-point
+/// search (72 % of a lubricated phi = 0.3 rheometer run) by a few flops per pair.
+std::vector<ContactRegion> contactSphereSphere(const Vec3& centreA, double radiusA,
+                                               const Vec3& centreB, double radiusB,
+                                               const NarrowPhaseOptions& options);
+/// A sphere and the plane through `point` with unit `normal` into the domain.
+std::vector<ContactRegion> contactSpherePlane(const Vec3& centre, double radius,
+                                              const Vec3& normal, const Vec3& point,
+                                              const NarrowPhaseOptions& options);
+
 /// Regions between body a and wall w (one-sided). wallCurvatureFlat: planes.
 std::vector<ContactRegion> contactBodyWall(const PlacedBody& a, const DistanceField& wall,
                                            const NarrowPhaseOptions& options);

@@ -277,6 +277,8 @@ class Recorder {
     tauBottom_.push_back(tb);
     tauTop_.push_back(tt);
     wall_.push_back(wallViscosity(setup_, tb, tt));
+    // Lubrication: in the hydrodynamic loads when the coupling solves it, else the DEM's.
+    lubrication_ = coupled.lubrication().enabled() ? coupled.lubrication() : dem_->lubrication();
     stresslet_.push_back(stressletViscosity(setup_, coupled.hydroLoads(), dem_->contactMoments()));
   }
 
@@ -304,7 +306,7 @@ class Recorder {
         {"relative_viscosity_stresslet", estimateJson(s, strain(s.start))},
         {"steps", time_.size()},
         {"wall_seconds", wallSeconds}};
-    const dem::LubricationOptions lub = dem_ ? dem_->lubrication() : dem::LubricationOptions{};
+    const dem::LubricationOptions lub = lubrication_;
     j["lubrication"] = lub.enabled()
                            ? nlohmann::json{{"cutoff_cells", lub.cutoff / h_},
                                             {"min_gap_over_radius", lub.minGap}}
@@ -333,6 +335,7 @@ class Recorder {
   SeedingResult seeding_;
   size_t bodies_ = 0;
   const dem::DemSystem* dem_ = nullptr;
+  dem::LubricationOptions lubrication_;
   double h_ = 1;
   /// Strain gamma t of sample i (0 past the end).
   double strain(size_t i) const { return i < time_.size() ? time_[i] * setup_.shearRate : 0.0; }

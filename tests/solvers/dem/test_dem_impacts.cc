@@ -7,6 +7,8 @@
 
 #include <memory>
 
+#include "solvers/dem/NarrowPhase.h"
+
 #include "tests/solvers/dem/DemTestUtil.h"
 #include "tests/support/ValidationSummary.h"
 
@@ -16,9 +18,10 @@ namespace {
 constexpr double kRadius = 5e-3, kSpeed = 1.0;
 
 std::unique_ptr<DemSystem> makeImpact(NormalLaw law, double e, double voxelsAcross, double spacing,
-                                      bool wall, int lensLines = 0) {
+                                      bool wall, int lensLines = 0, bool closedForm = false) {
   DemOptions o;
   o.lensLines = lensLines;
+  o.closedFormSpheres = closedForm;
   o.law = law;
   o.referenceSpeed = kSpeed;
   auto dem = std::make_unique<DemSystem>(o);
@@ -147,6 +150,73 @@ TEST(DemImpacts, HertzWithOverlapVolumeRadius) {
     // energy error (e^2 - 1 = 4e-3) of one impact that keeps a bouncing ball's 1000-impact drift
     // meaningful to track; measured 1.4e-4 (wall) and 1.6e-4 (pair).
     EXPECT_LT(std::abs(f.restitution - 1), 2e-3);
+  }
+}
+
+TEST(DemImpacts, ClosedFormSpheres) {
+  // dem.sphere_contact = "closed_form": the same impacts with the regions from the line of
+  // centres. Hertz within the 2 % and the linear restitution within 1 %, as for the level
+  // set; head-on, the exact normal is the axis, so no spin at all (the level set: ~1e-4).
+  for (bool wall : {true, false}) {
+    const HertzReference ref = hertz(testutil::softMaterial(1.0), wall);
+    auto dem = makeImpact(NormalLaw::HertzMindlin, 1.0, 16, 0.125, wall, 0, true);
+    const testutil::ImpactFigures f = testutil::runImpact(*dem, kSpeed, kRadius, wall);
+    const double eD = std::abs(f.peakOverlap / ref.peakOverlap - 1);
+    const double eF = std::abs(f.peakForce / ref.peakForce - 1);
+    const double eT = std::abs(f.contactTime / ref.contactTime - 1);
+    fmt::print("{}, closed form: overlap {:.2e}, force {:.2e}, time {:.2e}, e {:.5f}, spin {:.1e}\n",
+               wall ? "wall" : "pair", eD, eF, eT, f.restitution, f.maxSpin);
+    const std::string name = fmt::format("dem_hertz_closed_form_{}", wall ? "wall" : "pair");
+    hfdib::test::recordValidation(name, "peak_force_rel_error", eF, 0, 0.02, "-", eF <= 0.02);
+    hfdib::test::recordValidation(name, "contact_time_rel_error", eT, 0, 0.02, "-", eT <= 0.02);
+    EXPECT_LE(eD, 0.02);
+    EXPECT_LE(eF, 0.02);
+    EXPECT_LE(eT, 0.02);
+    EXPECT_EQ(f.maxSpin, 0.0);
+    for (double e : {0.1, 0.9}) {
+      auto lin = makeImpact(NormalLaw::LinearSpringDashpot, e, 16, 0.125, wall, 0, true);
+      const testutil::ImpactFigures g = testutil::runImpact(*lin, kSpeed, kRadius, wall);
+      fmt::print("  linear e = {}: {:.5f}\n", e, g.restitution);
+      EXPECT_LE(std::abs(g.restitution / e - 1), 0.01);
+    }
+  }
+}
+
+TEST(DemImpacts, ClosedFormMatchesLevelSetRegions) {
+  // The two narrow phases give the same region for a sphere pair and a sphere on a plane, from
+  // 2 % overlap to a gap of 10 % of R (the lubrication range): overlaps within 2e-3 R (the level
+  // set at 16 voxels across lies ~h^2 / (6 R) = 1e-3 R inside the sphere), normals within
+  // 1e-3 rad, points within 2e-3 R, and R* within 2 % (the curvature from the Laplacian stencil).
+  const ContactShape s = testutil::sphereShape(kRadius, 16, 0.125 * kRadius);
+  LevelSetSampler sa(s.levelSet), sb(s.levelSet);
+  NarrowPhaseOptions npo;
+  npo.refineBelow = 0.12 * kRadius;
+  npo.margin = npo.refineBelow + 0.25 * s.spacing;
+  const Vec3 dir = Vec3(1, 2, 2).normalized();  // off the grid axes
+  for (double gap : {-0.02, 0.0, 0.03, 0.1}) {
+    const Vec3 ca(1e-4, -2e-4, 3e-4), cb = ca + (2 + gap) * kRadius * dir;
+    const PlacedBody pa{&s, {Mat3::Identity(), ca}, &sa}, pb{&s, {Mat3::Identity(), cb}, &sb};
+    const auto ls = contactBodyBody(pa, pb, npo);
+    const auto cf = contactSphereSphere(ca, kRadius, cb, kRadius, npo);
+    const Vec3 wn = -dir, wp = ca - (1 + gap) * kRadius * wn;  // plane at that gap
+    const auto lw = contactBodyWall(pa, DistanceField(wn, wp), npo);
+    const auto cw = contactSpherePlane(ca, kRadius, wn, wp, npo);
+    ASSERT_EQ(ls.size(), 1u);
+    ASSERT_EQ(cf.size(), 1u);
+    ASSERT_EQ(lw.size(), 1u);
+    ASSERT_EQ(cw.size(), 1u);
+    for (const auto& [l, c] : {std::pair{ls[0], cf[0]}, std::pair{lw[0], cw[0]}}) {
+      const double dOverlap = std::abs(l.overlap - c.overlap) / kRadius;
+      const double dNormal = std::acos(std::min(1.0, l.normal.dot(c.normal)));
+      const double dPoint = (l.point - c.point).norm() / kRadius;
+      const double dRadius = std::abs(l.effectiveRadius / c.effectiveRadius - 1);
+      fmt::print("gap {:+.2f} R: overlap {:.1e} R, normal {:.1e}, point {:.1e} R, R* {:.1e}\n", gap,
+                 dOverlap, dNormal, dPoint, dRadius);
+      EXPECT_LT(dOverlap, 2e-3);
+      EXPECT_LT(dNormal, 1e-3);
+      EXPECT_LT(dPoint, 2e-3);
+      EXPECT_LT(dRadius, 0.02);
+    }
   }
 }
 

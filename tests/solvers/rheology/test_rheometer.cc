@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -127,6 +129,66 @@ TEST(Rheometer, OwnedKeysAreRefused) {
   }
   ParameterSet q = exampleCase({"rheometer.shape=\"rod\""});
   EXPECT_THROW(configureRheometer(q), InputError);
+}
+
+/// Largest |omega| of any body over bodies.csv, in units of gamma / 2 (a free sphere's spin in
+/// the undisturbed shear).
+double largestSpin(const std::string& dir, double shearRate) {
+  std::ifstream in(dir + "/bodies.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (size_t at = 0, next; at <= line.size(); at = next + 1) {
+    next = std::min(line.find(',', at), line.size());
+    names.push_back(line.substr(at, next - at));
+  }
+  const auto column = [&](const char* n) {
+    return static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  const int wx = column("wx"), wy = column("wy"), wz = column("wz");
+  double largest = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    for (size_t at = 0, next; at <= line.size(); at = next + 1) {
+      next = std::min(line.find(',', at), line.size());
+      v.push_back(std::atof(line.substr(at, next - at).c_str()));
+    }
+    if (static_cast<int>(v.size()) <= std::max({wx, wy, wz})) continue;
+    largest = std::max(largest, std::sqrt(v[wx] * v[wx] + v[wy] * v[wy] + v[wz] * v[wz]));
+  }
+  return largest / (0.5 * shearRate);
+}
+
+TEST(Rheometer, LubricatedDenseSuspensionIsStable) {
+  // phi = 0.4 with sub-grid lubrication (33 spheres in the example's small box, 1 strain unit).
+  // Integrated in the DEM's sub-steps, the squeeze force and the implicit update disagreed on the
+  // bodies' velocities and the bodies rattled at the fluid step's frequency: spins of 10-112 x
+  // gamma/2 within 0.2 strain units and the step cut 5-fold by the CFL limit. Solved with the
+  // bodies' equations (CoupledSystem::setLubrication) it is stable. 3 x gamma/2: a free sphere
+  // spins at gamma/2 and its neighbours perturb it; the stable runs at phi = 0.3-0.4 stay below
+  // 2.05 x (docs/VALIDATION.md).
+  const std::vector<std::string> common = {"rheometer.volume_fraction=0.4", "rheometer.strain=1"};
+  std::vector<std::string> lubricated = common;
+  lubricated.push_back("coupling.lubrication=true");
+  const double gamma = exampleCase({}).getReal("rheometer.shear_rate");
+  const nlohmann::json with = run(exampleCase(lubricated), "dense_lubricated");
+  const nlohmann::json without = run(exampleCase(common), "dense_unlubricated");
+  const double spin = largestSpin(test::validationDir("rheology/dense_lubricated"), gamma);
+  const double etaWith = with["relative_viscosity"]["mean"];
+  const double etaWithout = without["relative_viscosity"]["mean"];
+  fmt::print("phi = {:.4f}, 1 strain unit: eta_r (plates) {:.4f} with lubrication, {:.4f} without "
+             "({:+.1f} %); largest spin with it {:.2f} x gamma/2; {} steps\n",
+             double(with["volume_fraction"]), etaWith, etaWithout,
+             100 * (etaWith / etaWithout - 1), spin, int(with["steps"]));
+  const bool stable = spin <= 3.0;
+  test::recordValidation("rheometer_dense_lubricated", "largest_spin_over_half_shear", spin, 1.0,
+                         2.0, "-", stable);
+  EXPECT_TRUE(stable);
+  // The squeeze force resists every approach and separation, so it can only add dissipation:
+  // the viscosity must rise (by 14-17 % at phi = 0.3, docs/VALIDATION.md).
+  EXPECT_GT(etaWith, etaWithout);
+  // The same number of steps: the CFL limit never cut the step.
+  EXPECT_EQ(int(with["steps"]), int(without["steps"]));
 }
 
 }  // namespace
