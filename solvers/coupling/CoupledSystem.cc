@@ -29,6 +29,7 @@ ImmersedBody immersedBody(const dem::DemSystem& dem, size_t i) {
   ImmersedBody ib;
   ib.levelSet = dem.shapes()[b.shape].levelSet;
   ib.dense = dem.shapes()[b.shape].dense.get();
+  if (dem.options().closedFormSpheres) ib.sphereRadius = dem.shapes()[b.shape].sphereRadius;
   ib.pose = RigidPose{b.rotation(), b.state.position};
   ib.velocity = b.state.velocity;
   ib.angularVelocity = b.angularVelocity();

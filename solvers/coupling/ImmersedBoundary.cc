@@ -28,17 +28,28 @@ struct ForcingSums {
   }
 };
 
-/// The body's signed distance from its dense mirror when it has one, else from the tree.
+/// The body's signed distance (body frame): closed form for an exact sphere, else from its
+/// dense mirror when it has one, else from the tree.
 struct BodyDistance {
   const LevelSetSampler* tree;
   const DenseDistance* dense;
-  double distance(const Vec3& p) const { return dense ? dense->distance(p) : tree->distance(p); }
+  double sphereRadius = 0;  ///< > 0: |p| - r
+  double distance(const Vec3& p) const {
+    if (sphereRadius > 0) return p.norm() - sphereRadius;
+    return dense ? dense->distance(p) : tree->distance(p);
+  }
   double distanceAndGradient(const Vec3& p, Vec3* g) const {
+    if (sphereRadius > 0) {
+      const double r = p.norm();
+      *g = r > 0 ? Vec3(p / r) : Vec3::UnitX();
+      return r - sphereRadius;
+    }
     return dense ? dense->distanceAndGradient(p, g) : tree->distanceAndGradient(p, g);
   }
   /// kappa_1 + kappa_2 = Laplacian of the signed distance (2/R on a sphere), central
-  /// differences over one level-set voxel.
+  /// differences over one level-set voxel (a sphere: 2 / |p|, exact).
   double curvatureSum(const Vec3& p, double delta) const {
+    if (sphereRadius > 0) return 2 / std::max(p.norm(), 1e-3 * sphereRadius);
     double sum = -6 * distance(p);
     for (int a = 0; a < 3; ++a)
       sum += distance(p + delta * Vec3::Unit(a)) + distance(p - delta * Vec3::Unit(a));
@@ -119,7 +130,7 @@ std::function<bool(int, int, int)> staticSolidCells(const std::vector<ImmersedBo
     for (const Static& s : *all) {
       if (i < s.lo[0] || i > s.hi[0] || j < s.lo[1] || j > s.hi[1] || k < s.lo[2] || k > s.hi[2])
         continue;
-      const BodyDistance field{s.sampler.get(), s.body.dense};
+      const BodyDistance field{s.sampler.get(), s.body.dense, s.body.sphereRadius};
       const Vec3 centre((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h);
       if (field.distance(s.body.pose.toBody(centre)) < -1.5 * h) return true;
     }
@@ -156,7 +167,7 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
     auto& sampler = samplers.local();
     if (!sampler) sampler = std::make_unique<LevelSetSampler>(body.levelSet);
     const int i = lo[0] + s;
-    const BodyDistance field{sampler.get(), body.dense};
+    const BodyDistance field{sampler.get(), body.dense, body.sphereRadius};
     for (int j = lo[1]; j <= hi[1]; ++j)
       for (int k = lo[2]; k <= hi[2]; ++k) {
         if (!topo.insideBox(i, j, k)) continue;

@@ -49,6 +49,9 @@ struct ImmersedBody {
   LevelSet levelSet;  ///< body frame (instanced: bodies of one shape share it)
   /// Dense mirror of levelSet (same reconstruction, ~5x cheaper lookups); optional.
   const DenseDistance* dense = nullptr;
+  /// > 0: the body is an exact sphere of this radius about its centre, and the indicator takes
+  /// its distance in closed form instead of from the level set (which still sets the band).
+  double sphereRadius = 0;
   RigidPose pose;
   Vec3 velocity = Vec3::Zero();         ///< of the centre, m/s
   Vec3 angularVelocity = Vec3::Zero();  ///< world frame, rad/s

@@ -182,11 +182,12 @@ void declareDemParameters(ParameterSet& p) {
                "volume, right for elongated contacts (rods crossing at small angles), where the "
                "mean curvatures are not. 12 gives the volume to ~0.3 %; cached per contact, it adds "
                "~35 % to a dense sphere pack's step.");
-  p.declareChoice("dem.sphere_contact", "closed_form", {"closed_form", "level_set"},
-                  "Contacts of shapes of kind \"sphere\" with each other and with plane walls: "
-                  "closed_form (exact, a few flops per pair) or level_set (the narrow phase of "
-                  "every other shape, to the contact spacing; ~70 % of a lubricated dense "
-                  "suspension's run time).");
+  p.declareBool("dem.exact_spheres", true,
+                "Shapes of kind \"sphere\" are exact spheres: their contacts with each other and "
+                "with plane walls and, in coupled runs, their indicator are computed in closed "
+                "form (a few flops) instead of from the level set (false: the level-set paths of "
+                "every other shape; the contacts' narrow phase was ~70 % of a lubricated dense "
+                "suspension's run, the indicator's lookups ~35 %).");
   p.declareReal("dem.time_step", 0.0, 0.0, 1e3, "s",
                 "DEM step; 0: automatic (the stable step). A value above the stable step is an input "
                 "error (exit code 2) naming the limit.");

@@ -420,7 +420,7 @@ DemCase::DemCase(const ParameterSet& params, const std::string& caseDir,
   o.stepsPerContact = static_cast<int>(params.getInt("dem.steps_per_contact"));
   o.referenceSpeed = params.getReal("dem.reference_speed");
   o.lensLines = static_cast<int>(params.getInt("dem.lens_lines"));
-  o.closedFormSpheres = params.getString("dem.sphere_contact") == "closed_form";
+  o.closedFormSpheres = params.getBool("dem.exact_spheres");
   if (o.lensLines > 0 && o.lensLines < 4)
     throw InputError(fmt::format("dem.lens_lines = {}: allowed 0 (off) or 4 to 64", o.lensLines));
   law_ = params.getString("dem.law");

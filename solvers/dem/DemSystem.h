@@ -53,9 +53,10 @@ struct DemOptions {
   /// takes Johnson's equivalent radius from the volume (ContactLens.h); 0: mean curvatures.
   int lensLines = 0;
   /// Exact spheres (ContactShape::sphereRadius > 0) meet each other and plane walls in closed
-  /// form (contactSphereSphere / contactSpherePlane) instead of the level-set narrow phase.
+  /// form (contactSphereSphere / contactSpherePlane) instead of the level-set narrow phase, and
+  /// the coupling's indicator takes their distance in closed form (ImmersedBody::sphereRadius).
   /// Off here (the library's tests validate the level-set path on spheres); case files turn it
-  /// on by default (dem.sphere_contact = "closed_form").
+  /// on by default (dem.exact_spheres).
   bool closedFormSpheres = false;
 };
 
@@ -122,6 +123,7 @@ class DemSystem {
   double stableTimeStep();
   double time() const { return time_; }
   const Vec3& gravity() const { return options_.gravity; }
+  const DemOptions& options() const { return options_; }
 
   std::vector<RigidBody>& bodies() { return bodies_; }
   const std::vector<RigidBody>& bodies() const { return bodies_; }

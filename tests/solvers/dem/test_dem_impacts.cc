@@ -154,7 +154,7 @@ TEST(DemImpacts, HertzWithOverlapVolumeRadius) {
 }
 
 TEST(DemImpacts, ClosedFormSpheres) {
-  // dem.sphere_contact = "closed_form": the same impacts with the regions from the line of
+  // DemOptions::closedFormSpheres (dem.exact_spheres): the same impacts with the regions from the line of
   // centres. Hertz within the 2 % and the linear restitution within 1 %, as for the level
   // set; head-on, the exact normal is the axis, so no spin at all (the level set: ~1e-4).
   for (bool wall : {true, false}) {

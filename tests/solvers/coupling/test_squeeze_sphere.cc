@@ -1,0 +1,105 @@
+// Validation: a heavy sphere settling onto a plane through a very viscous fluid
+// (assets/cases/coupled/squeeze_sphere.toml: D = 1 mm, 8 cells/D, rho_p / rho_f = 2,
+// Re_p ~ 0.06). Quasi-steady Stokes flow: the drag balances the net weight at every gap h, so
+// lambda(h) = F_net / (6 pi mu a |v|) is the sphere's resistance factor, against Brenner's exact
+// series (1961, Chem. Eng. Sci. 16:242) for a sphere moving normal to a plane wall. This checks
+// the resolved near-wall drag of the HFDIB coupling down to a gap of one cell, the regime in
+// which a sub-grid lubrication force takes over (docs/VALIDATION.md, "Sub-grid lubrication in
+// the coupled solve"; the full table: scripts/squeeze_brenner.py).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "engine/Log.h"
+#include "solvers/CoupledRun.h"
+#include "solvers/Simulation.h"
+#include "tests/support/ValidationSummary.h"
+
+namespace hfdib {
+namespace {
+
+constexpr double kA = 5e-4, kMu = 1.0, kNetForce = 1000 * 4.0 / 3.0 * std::numbers::pi * kA * kA * kA * 2000;
+
+/// Brenner's resistance factor at gap h / a.
+double brenner(double gapOverA) {
+  const double al = std::acosh(1 + gapOverA);
+  double sum = 0;
+  for (int n = 1; n < 400; ++n) {
+    const double num = 2 * std::sinh((2 * n + 1) * al) + (2 * n + 1) * std::sinh(2 * al);
+    const double den = 4 * std::pow(std::sinh((n + 0.5) * al), 2) -
+                       std::pow((2 * n + 1) * std::sinh(al), 2);
+    const double term = n * (n + 1.0) / ((2 * n - 1.0) * (2 * n + 3.0)) * (num / den - 1);
+    sum += term;
+    if (std::abs(term) < 1e-14 * std::abs(sum)) break;
+  }
+  return 4.0 / 3.0 * std::sinh(al) * sum;
+}
+
+/// (h / a, settling speed) per row of bodies.csv, in time order.
+std::vector<std::pair<double, double>> track(const std::string& dir) {
+  std::ifstream in(dir + "/bodies.csv");
+  std::string line;
+  std::getline(in, line);  // time,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,...
+  std::vector<std::pair<double, double>> out;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    for (size_t at = 0, next; at <= line.size(); at = next + 1) {
+      next = std::min(line.find(',', at), line.size());
+      v.push_back(std::atof(line.substr(at, next - at).c_str()));
+    }
+    if (v.size() > 11) out.emplace_back((v[4] - kA) / kA, -v[11]);
+  }
+  return out;
+}
+
+/// lambda at gap g, the speed interpolated linearly between the rows around it (0: not reached).
+double measuredLambda(const std::vector<std::pair<double, double>>& t, double g) {
+  for (size_t i = 1; i < t.size(); ++i)
+    if ((t[i - 1].first - g) * (t[i].first - g) <= 0 && t[i - 1].first != t[i].first) {
+      const double w = (g - t[i - 1].first) / (t[i].first - t[i - 1].first);
+      const double v = t[i - 1].second + w * (t[i].second - t[i - 1].second);
+      return kNetForce / (6 * std::numbers::pi * kMu * kA * v);
+    }
+  return 0;
+}
+
+TEST(SqueezeSphere, ResolvedDragAgainstBrenner) {
+  ParameterSet p = makeParameterSet();
+  const std::string source = std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/squeeze_sphere.toml";
+  p.readFile(source);
+  // The resolved flow alone; dt = tau / 4 gives nu dt / h^2 = 0.53, the rheometer's value (at
+  // 4 tau, 8.5, the forcing slips and lambda is 15-30 % low: docs/VALIDATION.md).
+  for (const char* o : {"coupling.lubrication=false", "coupling.relaxation_fraction=0.25",
+                        "time.end=0.02", "output.progress_every=100000"})
+    p.applyOverride(o);
+  RunOptions options;
+  options.caseSource = source;
+  options.outputDir = test::validationDir("squeeze_sphere");
+  setVerbosity("quiet");
+  runCoupledCase(p, options);
+  const auto t = track(options.outputDir);
+  for (const double g : {1.5, 1.0, 0.5, 0.3}) {
+    const double lm = measuredLambda(t, g), lb = brenner(g);
+    fmt::print("h/a = {:.2f} ({:.1f} cells): lambda {:.4f}, Brenner {:.4f}, ratio {:.4f}\n", g,
+               g * 4, lm, lb, lm / lb);
+    if (g == 1.0 || g == 0.5) {
+      // 5 %: gaps of 4 and 2 cells. The box (periodic sides 4 D, a lid 2.5 D above the sphere)
+      // adds resistance (+2.8 % at h = 1.5 a, where Brenner's wall effect is smaller), the
+      // resolution at 8 cells/D removes some (the Stokes drag of a fixed sphere at 8 cells/D is
+      // a few % low); measured 0.992 and 0.952.
+      const bool ok = std::abs(lm / lb - 1) <= 0.05;
+      test::recordValidation(fmt::format("squeeze_sphere_h{:.1f}a", g), "lambda_over_brenner",
+                             lm / lb, 1.0, 0.05, "-", ok);
+      EXPECT_TRUE(ok) << "h/a = " << g;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hfdib
