@@ -24,9 +24,11 @@ using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
   if (argc < 5) {
-    fmt::print(stderr, "usage: bench_coupled_settling N CELLS_PER_D THREADS STEPS [settle]\n"
+    fmt::print(stderr, "usage: bench_coupled_settling N CELLS_PER_D THREADS STEPS [settle] [exact]\n"
                        "  settle: DEM walls on the six box faces; runs until every body is slower\n"
-                       "  than 1 mm/s (at most STEPS steps), printing progress\n");
+                       "  than 1 mm/s (at most STEPS steps), printing progress\n"
+                       "  exact: the spheres in closed form (contacts and indicator; what case\n"
+                       "  files do by default, dem.exact_spheres), else from their level sets\n");
     return 2;
   }
   const int n = std::stoi(argv[1]), threads = std::stoi(argv[3]);
@@ -49,12 +51,20 @@ int main(int argc, char** argv) {
   }
   auto t0 = Clock::now();
   FluidSolver fluid(fluidCaseFromParameters(p));
+  auto flag = [&](const char* name) {
+    for (int k = 5; k < argc; ++k)
+      if (std::string(argv[k]) == name) return true;
+    return false;
+  };
   dem::DemOptions o;
+  o.closedFormSpheres = flag("exact");
   o.gravity = Vec3(0, 0, -9.81);
   o.referenceSpeed = 0.2;
   dem::DemSystem dem(o);
-  const int shape = dem.addShape(dem::makeContactShape(
-      "sphere", buildLevelSet(SphereShape{0.5 * D}, coupling::couplingResolution(cpd)), D / 16));
+  dem::ContactShape sphere = dem::makeContactShape(
+      "sphere", buildLevelSet(SphereShape{0.5 * D}, coupling::couplingResolution(cpd)), D / 16);
+  sphere.sphereRadius = 0.5 * D;
+  const int shape = dem.addShape(std::move(sphere));
   dem::Material m;
   m.density = 2500;
   const int mat = dem.addMaterial(m);
@@ -67,7 +77,7 @@ int main(int argc, char** argv) {
                      (l + 0.5) * pitch + 0.25 * D + jitter(rng)),
                 dem::Quat::Identity());
   }
-  const bool settle = argc > 5 && std::string(argv[5]) == "settle";
+  const bool settle = flag("settle");
   if (settle)  // a closed box for the bodies too: the fluid walls do not stop them
     for (int a = 0; a < 3; ++a) {
       dem.addWall({dem::Wall::Kind::Plane, Vec3::Unit(a), Vec3::Zero(), {}, {}, mat});

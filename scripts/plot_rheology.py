@@ -51,7 +51,7 @@ def truthy(text):
 
 
 def read_points(paths):
-    """{(shape, r_p): [point dict]} of the usable rows of every results.csv."""
+    """{(shape, r_p, variant): [point dict]} of the usable rows of every results.csv."""
     groups, skipped = {}, 0
     for path in paths:
         with open(path, newline="") as f:
@@ -64,7 +64,8 @@ def read_points(paths):
                 r_p = number(r.get("aspect_ratio"))
                 r_p = 1.0 if r_p is None else float(f"{r_p:.3g}")
                 shape = (r.get("shape") or "?").strip()
-                groups.setdefault((shape, r_p), []).append({
+                variant = (r.get("variant") or "").strip()  # e.g. "lubrication"; optional column
+                groups.setdefault((shape, r_p, variant), []).append({
                     "phi": phi, "eta": eta, "ci": number(r.get("eta_r_ci95")) or 0.0,
                     "eta_s": number(r.get("eta_r_stresslet")),
                     "ci_s": number(r.get("eta_r_stresslet_ci95")) or 0.0,
@@ -72,8 +73,9 @@ def read_points(paths):
     return groups, skipped
 
 
-def group_label(shape, r_p):
-    return shape if shape == "sphere" and r_p == 1 else f"{shape}, r_p = {r_p:g}"
+def group_label(shape, r_p, variant=""):
+    base = shape if shape == "sphere" and r_p == 1 else f"{shape}, r_p = {r_p:g}"
+    return f"{base}, {variant}" if variant else base
 
 
 def main():
@@ -86,11 +88,11 @@ def main():
     groups, skipped = read_points(args.results)
     if not groups:
         sys.exit(f"no usable runs in {', '.join(args.results)}")
-    keys = sorted(groups, key=lambda k: (k[0] != "sphere", k[0], k[1]))
+    keys = sorted(groups, key=lambda k: (k[0] != "sphere", k[0], k[1], k[2]))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     fallback = iter(OTHER_MARKERS * 4)
     marker_of = {}
-    for shape, _ in keys:
+    for shape, _, _ in keys:
         if shape not in marker_of:
             marker_of[shape] = MARKERS.get(shape.lower()) or next(fallback)
 
@@ -113,7 +115,7 @@ def main():
 
     handles_extra, curves_drawn = [], set()
     for i, key in enumerate(keys):
-        shape, r_p = key
+        shape, r_p, variant = key
         c, m = colours[i % len(colours)], marker_of[shape]
         pts = sorted(groups[key], key=lambda q: q["phi"])
         if r_p not in curves_drawn:  # one curve per aspect ratio, in its first group's colour
@@ -129,7 +131,8 @@ def main():
             ax.errorbar([q["phi"] for q in sel], [q["eta"] for q in sel],
                         yerr=[q["ci"] for q in sel], fmt=m, color=c, ms=7, capsize=3,
                         alpha=alpha, zorder=3,
-                        label=group_label(shape, r_p) if steady or len(sel) == len(pts) else None)
+                        label=group_label(shape, r_p, variant)
+                        if steady or len(sel) == len(pts) else None)
             sel_s = [q for q in sel if q["eta_s"] is not None]
             if sel_s:
                 ax.errorbar([q["phi"] for q in sel_s], [q["eta_s"] for q in sel_s],

@@ -5,7 +5,10 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "engine/Errors.h"
+#include "engine/Log.h"
 #include "solvers/fluid/ParallelOps.h"
 
 namespace hfdib {
@@ -147,6 +150,18 @@ PoissonMultigrid::PoissonMultigrid(std::shared_ptr<const BlockTopology> fine,
   coarse_ = std::make_unique<CoarseSolver>();
   const Level& L = *levels_.back();
   const BlockTopology& t = *L.topo;
+  if (t.fluidCount() > 50 * size_t(maxCoarseCells)) {
+    // A periodic axis with an odd cell count stops the coarsening: the direct solve then takes
+    // the whole level (measured: 45 x 45 x 100 periodic cells, 162 s to factor, 5x per step).
+    std::string why;
+    for (int a = 0; a < 3; ++a)
+      if (t.periodic()[a] && t.cells()[a] % 2 != 0)
+        why += fmt::format(" periodic axis {} has {} cells (odd) there;", "xyz"[a], t.cells()[a]);
+    logger().warn("pressure multigrid: the coarsest level keeps {} of the {} fluid cells after {} "
+                  "coarsening(s), so its direct factorisation is slow;{} cell counts with more "
+                  "factors of 2 (e.g. multiples of 8) let it coarsen",
+                  t.fluidCount(), fine->fluidCount(), levels_.size() - 1, why);
+  }
   coarse_->unknownOfCell.assign(t.cellCount(), -1);
   for (size_t c = 0; c < t.cellCount(); ++c) {
     if (!t.isFluid(int64_t(c))) continue;
