@@ -57,6 +57,8 @@ def main(argv):
         b = np.genfromtxt(d + "/bodies.csv", delimiter=",", names=True)
         h = (b["z"] - r) / r
         vz = -b["vz"]
+        end = int(np.argmin(h)) + 1  # the approach only (no rebound or jitter after the lock)
+        h, vz = h[:end], vz[:end]
         order = np.argsort(h)  # h falls with time; interpolate in increasing h
         cells = []
         for g in gaps:
