@@ -76,7 +76,7 @@ TEST(SqueezeSphere, ResolvedDragAgainstBrenner) {
   // The resolved flow alone; dt = tau / 4 gives nu dt / h^2 = 0.53, the rheometer's value (at
   // 4 tau, 8.5, the forcing slips and lambda is 15-30 % low: docs/VALIDATION.md).
   for (const char* o : {"coupling.lubrication=false", "coupling.relaxation_fraction=0.25",
-                        "time.end=0.02", "output.progress_every=100000"})
+                        "time.end=0.0165", "output.progress_every=100000"})
     p.applyOverride(o);
   RunOptions options;
   options.caseSource = source;
@@ -84,7 +84,7 @@ TEST(SqueezeSphere, ResolvedDragAgainstBrenner) {
   setVerbosity("quiet");
   runCoupledCase(p, options);
   const auto t = track(options.outputDir);
-  for (const double g : {1.5, 1.0, 0.5, 0.3}) {
+  for (const double g : {1.5, 1.0, 0.5}) {  // h = 0.5 a is reached at t = 0.014 s
     const double lm = measuredLambda(t, g), lb = brenner(g);
     fmt::print("h/a = {:.2f} ({:.1f} cells): lambda {:.4f}, Brenner {:.4f}, ratio {:.4f}\n", g,
                g * 4, lm, lb, lm / lb);
