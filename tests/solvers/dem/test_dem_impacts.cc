@@ -58,6 +58,24 @@ HertzReference hertz(const Material& m, bool wall) {
   return r;
 }
 
+/// Relative errors of an impact's Hertz figures; records force and time as validation rows
+/// under `name` and expects all three within the 2 %.
+struct HertzErrors {
+  double overlap, force, time;
+};
+HertzErrors checkHertz(const std::string& name, const testutil::ImpactFigures& f,
+                       const HertzReference& ref) {
+  const HertzErrors e{std::abs(f.peakOverlap / ref.peakOverlap - 1),
+                      std::abs(f.peakForce / ref.peakForce - 1),
+                      std::abs(f.contactTime / ref.contactTime - 1)};
+  hfdib::test::recordValidation(name, "peak_force_rel_error", e.force, 0, 0.02, "-", e.force <= 0.02);
+  hfdib::test::recordValidation(name, "contact_time_rel_error", e.time, 0, 0.02, "-", e.time <= 0.02);
+  EXPECT_LE(e.overlap, 0.02) << name;
+  EXPECT_LE(e.force, 0.02) << name;
+  EXPECT_LE(e.time, 0.02) << name;
+  return e;
+}
+
 TEST(DemImpacts, LinearRestitution) {
   // Restitution within 1 % (the figure) for e = 0.1, 0.5, 0.9, sphere-wall and
   // sphere-sphere, at the default resolution (16 voxels across, spacing R/8).
@@ -134,17 +152,10 @@ TEST(DemImpacts, HertzWithOverlapVolumeRadius) {
     const HertzReference ref = hertz(testutil::softMaterial(1.0), wall);
     auto dem = makeImpact(NormalLaw::HertzMindlin, 1.0, 16, 0.125, wall, 12);
     const testutil::ImpactFigures f = testutil::runImpact(*dem, kSpeed, kRadius, wall);
-    const double eD = std::abs(f.peakOverlap / ref.peakOverlap - 1);
-    const double eF = std::abs(f.peakForce / ref.peakForce - 1);
-    const double eT = std::abs(f.contactTime / ref.contactTime - 1);
+    const HertzErrors e =
+        checkHertz(fmt::format("dem_hertz_lens_{}", wall ? "wall" : "pair"), f, ref);
     fmt::print("{} with the lens radius: overlap {:.2e}, force {:.2e}, time {:.2e}, e {:.5f}\n",
-               wall ? "wall" : "pair", eD, eF, eT, f.restitution);
-    const std::string name = fmt::format("dem_hertz_lens_{}", wall ? "wall" : "pair");
-    hfdib::test::recordValidation(name, "peak_force_rel_error", eF, 0, 0.02, "-", eF <= 0.02);
-    hfdib::test::recordValidation(name, "contact_time_rel_error", eT, 0, 0.02, "-", eT <= 0.02);
-    EXPECT_LE(eD, 0.02);
-    EXPECT_LE(eF, 0.02);
-    EXPECT_LE(eT, 0.02);
+               wall ? "wall" : "pair", e.overlap, e.force, e.time, f.restitution);
     // Elastic: the radius is recomputed as the overlap changes by 5 %, so loading and unloading
     // see the same R*; kept regardless of the overlap it gave e = 1.007. 2e-3 is the largest
     // energy error (e^2 - 1 = 4e-3) of one impact that keeps a bouncing ball's 1000-impact drift
@@ -154,24 +165,17 @@ TEST(DemImpacts, HertzWithOverlapVolumeRadius) {
 }
 
 TEST(DemImpacts, ClosedFormSpheres) {
-  // DemOptions::closedFormSpheres (dem.exact_spheres): the same impacts with the regions from the line of
-  // centres. Hertz within the 2 % and the linear restitution within 1 %, as for the level
+  // DemOptions::closedFormSpheres (dem.exact_spheres): the same impacts with the regions from
+  // the line of centres. Hertz within the 2 % and the linear restitution within 1 %, as for the level
   // set; head-on, the exact normal is the axis, so no spin at all (the level set: ~1e-4).
   for (bool wall : {true, false}) {
     const HertzReference ref = hertz(testutil::softMaterial(1.0), wall);
     auto dem = makeImpact(NormalLaw::HertzMindlin, 1.0, 16, 0.125, wall, 0, true);
     const testutil::ImpactFigures f = testutil::runImpact(*dem, kSpeed, kRadius, wall);
-    const double eD = std::abs(f.peakOverlap / ref.peakOverlap - 1);
-    const double eF = std::abs(f.peakForce / ref.peakForce - 1);
-    const double eT = std::abs(f.contactTime / ref.contactTime - 1);
+    const HertzErrors e =
+        checkHertz(fmt::format("dem_hertz_closed_form_{}", wall ? "wall" : "pair"), f, ref);
     fmt::print("{}, closed form: overlap {:.2e}, force {:.2e}, time {:.2e}, e {:.5f}, spin {:.1e}\n",
-               wall ? "wall" : "pair", eD, eF, eT, f.restitution, f.maxSpin);
-    const std::string name = fmt::format("dem_hertz_closed_form_{}", wall ? "wall" : "pair");
-    hfdib::test::recordValidation(name, "peak_force_rel_error", eF, 0, 0.02, "-", eF <= 0.02);
-    hfdib::test::recordValidation(name, "contact_time_rel_error", eT, 0, 0.02, "-", eT <= 0.02);
-    EXPECT_LE(eD, 0.02);
-    EXPECT_LE(eF, 0.02);
-    EXPECT_LE(eT, 0.02);
+               wall ? "wall" : "pair", e.overlap, e.force, e.time, f.restitution, f.maxSpin);
     EXPECT_EQ(f.maxSpin, 0.0);
     for (double e : {0.1, 0.9}) {
       auto lin = makeImpact(NormalLaw::LinearSpringDashpot, e, 16, 0.125, wall, 0, true);
