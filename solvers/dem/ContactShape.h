@@ -32,13 +32,13 @@ struct ContactShape {
   double boundingRadius = 0;    ///< max |x| over the surface points, m
   double sphereRadius = 0;      ///< > 0: an exact sphere of this radius (closed-form colloids)
   double volume = 0;            ///< m^3
-  Vec3 principalMoments = Vec3::Zero();  ///< per unit density, m^5 (body frame = principal)
+  Vec3 principalMoments = Vec3::Zero();  ///< per unit density, m^5, about body x, y, z (unsorted)
 };
 
 /// Builds the contact data of a level set that is already in its body frame (centroid at the
-/// origin, principal axes along x, y, z: what geometry/ builds). clusterPoints: the target number
-/// of points per cluster (cube binning, 4 x 4 points of surface).
-/// Throws InputError for a non-positive spacing or an empty level set.
+/// origin, principal axes along x, y, z in any order: what geometry/ builds). The points are
+/// binned in clusters (cubes of 4 spacings, about 16 points of surface each).
+/// Throws InputError for a non-positive spacing, an empty level set, or one off its body frame.
 ContactShape makeContactShape(const std::string& name, const LevelSet& levelSet, double spacing);
 
 }  // namespace hfdib::dem

@@ -17,8 +17,10 @@
 #include <numbers>
 #include <vector>
 
+#include "engine/Errors.h"
 #include "geometry/BodyFrame.h"
 #include "solvers/dem/NarrowPhase.h"
+#include "tests/geometry/ClosedForms.h"
 #include "tests/solvers/dem/DemTestUtil.h"
 #include "tests/support/ValidationSummary.h"
 
@@ -111,6 +113,40 @@ ContactShape rodShape() {
   return makeContactShape("rod",
                           buildLevelSet(SpherocylinderShape{kRodRadius, kRodLength}, {16, 3}),
                           kRodRadius / 8);
+}
+
+TEST(DemShapes, RodMomentsAboutItsOwnAxes) {
+  // The rigid-body update takes principalMoments about body x, y, z. A spherocylinder keeps its
+  // axis along z, so its moments must be (I_t, I_t, I_a), not sorted (I_a, I_t, I_t): sorted, a
+  // rod of aspect ratio 4 gets a tenth of its inertia about body x and, coupled to a fluid, tumbles
+  // unstably (sessions 1-10 had this). Closed form: tests/geometry/ClosedForms.h.
+  const ContactShape rod = rodShape();
+  const double r = kRodRadius, l = kRodLength;
+  const Vec3 exact = hfdib::test::spherocylinderClosedForm(r, l).inertia;
+  double worst = 0;
+  for (int a = 0; a < 3; ++a)
+    worst = std::max(worst, std::abs(rod.principalMoments[a] / exact[a] - 1));
+  fmt::print("rod moments about x, y, z: {:.5g} {:.5g} {:.5g} m^5 (exact {:.5g} {:.5g} {:.5g}); "
+             "largest error {:.2e}\n",
+             rod.principalMoments.x(), rod.principalMoments.y(), rod.principalMoments.z(),
+             exact.x(), exact.y(), exact.z(), worst);
+  // 5e-3: the level-set integration's moments are good to ~1e-3 at 16 voxels across (the
+  // geometry tests hold 1e-2 at 10); the sorted moments were off by a factor 10.
+  hfdib::test::recordValidation("dem_rod_body_moments", "moment_rel_error", worst, 0, 5e-3, "-",
+                                worst <= 5e-3);
+  EXPECT_LE(worst, 5e-3);
+
+  // The same rod tilted in its level set (axis 30 deg off z) is not in its body frame: refused.
+  const Mat3 tilt = Eigen::AngleAxisd(deg(30), Vec3::UnitX()).toRotationMatrix();
+  const auto tilted = [&](const Vec3& p) {
+    const Vec3 q = tilt.transpose() * p;
+    const double along = std::clamp(q.z(), -l / 2, l / 2);
+    return (q - Vec3(0, 0, along)).norm() - r;
+  };
+  const double half = l / 2 + 2 * r;
+  const LevelSet ls = buildLevelSetFromDistance(tilted, Aabb{Vec3::Constant(-half),
+                                                             Vec3::Constant(half)}, r / 8);
+  EXPECT_THROW(makeContactShape("tilted rod", ls, r / 8), hfdib::InputError);
 }
 
 /// Rotation taking the body z axis (the rod's) to `axis`.
@@ -207,12 +243,14 @@ TEST(DemShapes, RodAcrossNonConvexBodyGivesTwoRegions) {
   };
   const double h = 2 * r / 16;  // the rods' resolution
   const Aabb box{Vec3(-half - r, -s - r, -r), Vec3(half + r, s + r, r)};
-  const ContactShape staple =
-      makeContactShape("staple", buildLevelSetFromDistance(sdf, box, h, 3), r / 8);
+  // The DEM takes shapes in their body frame (centroid at the origin): the staple's sits 0.9 mm
+  // towards its bar, so it is moved there and placed back by its pose.
+  const BodyFrameLevelSet body = toBodyFrame(buildLevelSetFromDistance(sdf, box, h, 3));
+  const ContactShape staple = makeContactShape("staple", body.levelSet, r / 8);
   const ContactShape rod = rodShape();
   // Rod C along y lying across both arms at x = 2 mm, overlapping each by 1 % of r.
   const double delta = 0.01 * r, d = 2 * r - delta, xc = 2e-3;
-  const RigidPose pu{Mat3::Identity(), Vec3::Zero()};
+  const RigidPose pu = body.bodyToInput;
   const RigidPose pc{alongAxis(Vec3::UnitY()), Vec3(xc, 0, d)};
   std::vector<ContactRegion> c = regions(staple, pu, rod, pc);
   ASSERT_EQ(c.size(), 2u);
