@@ -59,8 +59,20 @@ void declareCoupledParameters(ParameterSet& p) {
                 "Coupled runs: sub-grid lubrication between near-contacting surfaces (the normal "
                 "squeeze force 6 pi mu R*^2 v_n (1/h - 1/h_c) below the cut-off gap h_c, which "
                 "the grid does not resolve; solvers/dem/Lubrication.h, docs/RHEOLOGY.md).");
-  p.declareReal("coupling.lubrication_cutoff", 1.0, 0.1, 4.0, "cells",
-                "Coupled runs with coupling.lubrication: the cut-off gap h_c in fluid cells.");
+  p.declareReal("coupling.lubrication_cutoff", 0.75, 0.1, 4.0, "cells",
+                "Coupled runs with coupling.lubrication: the cut-off gap h_c in fluid cells. 0.75 "
+                "(= coupling.gap_full_cells) is calibrated on a sphere settling onto a plane at 8 "
+                "cells/D: within 10 % of Brenner's exact drag from h = 1.5 a to 0.02 a "
+                "(docs/VALIDATION.md).");
+  p.declareReal("coupling.gap_free_cells", 0.25, 0.0, 4.0, "cells",
+                "Coupled runs: faces closer than this to another solid surface (a no-slip box "
+                "wall, or another body) are not forced; their forcing grows linearly to full "
+                "weight at coupling.gap_full_cells. Without the fade the faces of a sub-cell gap, "
+                "forced towards both surfaces, block the squeeze flow (a sphere stopped 0.33 "
+                "cells from a plane). 0 and 0: off.");
+  p.declareReal("coupling.gap_full_cells", 0.75, 0.0, 4.0, "cells",
+                "Coupled runs: the distance from another solid surface beyond which faces are "
+                "forced at full weight (see coupling.gap_free_cells; must exceed it).");
   p.declareReal("coupling.lubrication_min_gap", 0.005, 1e-4, 0.1, "-",
                 "Coupled runs with coupling.lubrication: the gap below which the force saturates "
                 "(roughness), as a fraction of the effective radius R*.");
@@ -211,6 +223,13 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
       *r.fluid, r.dem->system(), r.fc.density, p.getReal("coupling.virtual_mass"),
       implicit ? coupling::BodyUpdate::Implicit : coupling::BodyUpdate::Explicit);
   if (implicit) r.coupled->setLubrication(lubrication);
+  const double gapFree = p.getReal("coupling.gap_free_cells");
+  const double gapFull = p.getReal("coupling.gap_full_cells");
+  if (!(gapFree == 0 && gapFull == 0) && !(gapFull > gapFree))
+    throw InputError(fmt::format("{}coupling.gap_free_cells = {} must be below "
+                                 "coupling.gap_full_cells = {} (or both 0: no fade)",
+                                 at(p, "coupling.gap_full_cells"), gapFree, gapFull));
+  r.coupled->setGapFade(gapFree, gapFull);
   if (r.cc.relaxationFraction > r.coupled->maxStepOverRelaxation())
     throw InputError(fmt::format(
         "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "

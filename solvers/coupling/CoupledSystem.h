@@ -99,6 +99,8 @@ class CoupledSystem {
   /// rattled at the step's frequency (a two-step oscillation, spins 100 x gamma/2).
   void setLubrication(const dem::LubricationOptions& options);
   const dem::LubricationOptions& lubrication() const { return lubrication_; }
+  /// The forcing's fade near other surfaces (ImmersedBoundary::setGapFade).
+  void setGapFade(double freeCells, double fullCells) { ib_.setGapFade(freeCells, fullCells); }
   /// Links of the last step.
   size_t lubricationLinkCount() const { return linkCount_; }
   /// The checks step(dt) makes before advancing (see step); callable up front, e.g. to reject a

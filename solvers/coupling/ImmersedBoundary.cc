@@ -141,6 +141,45 @@ std::function<bool(int, int, int)> staticSolidCells(const std::vector<ImmersedBo
 ImmersedBoundary::ImmersedBoundary(const MacGrid& mac, double fluidDensity, ForcingMode mode)
     : mac_(mac), density_(fluidDensity), mode_(mode) {}
 
+void ImmersedBoundary::setGapFade(double freeCells, double fullCells) {
+  if (fullCells == 0 && freeCells == 0) {
+    gapFree_ = gapFull_ = 0;
+    return;
+  }
+  if (!(freeCells >= 0) || !(fullCells > freeCells))
+    throw InputError(fmt::format("gap fade: need 0 <= free ({}) < full ({}) cells, or both 0 (off)",
+                                 freeCells, fullCells));
+  gapFree_ = freeCells * mac_.voxelSize();
+  gapFull_ = fullCells * mac_.voxelSize();
+}
+
+double ImmersedBoundary::boxWallDistance(const Vec3& x) const {
+  const BlockTopology& topo = mac_.topology();
+  double d = 1e300;
+  for (int b = 0; b < 3; ++b) {
+    if (topo.periodic()[b]) continue;
+    const double length = topo.cells()[b] * topo.voxelSize();
+    for (int side = 0; side < 2; ++side) {
+      const BoundaryType t = mac_.boundaryFace(2 * b + side).type;
+      if (t == BoundaryType::Wall || t == BoundaryType::Inlet)
+        d = std::min(d, side ? length - x[b] : x[b]);
+    }
+  }
+  return d;
+}
+
+double ImmersedBoundary::gapFactor(double d) const {
+  // Why: in a gap thinner than about a cell the faces between the two surfaces are forced
+  // towards both no-slip velocities, and the probes of the targets read the gap's own forced
+  // faces (or none, beyond a wall), so the squeeze flow out of the gap is blocked: a sphere
+  // settling onto a plane stopped at 0.33 cells (docs/VALIDATION.md). Fading the forcing there
+  // leaves those faces to the fluid; the sub-grid lubrication force carries the squeeze below
+  // the fade (coupling.lubrication_cutoff = the full-weight distance).
+  if (gapFull_ <= 0) return 1.0;
+  if (d <= gapFree_) return 0.0;
+  return d >= gapFull_ ? 1.0 : (d - gapFree_) / (gapFull_ - gapFree_);
+}
+
 BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
   const BlockTopology& topo = mac_.topology();
   const double h = topo.voxelSize();
@@ -188,6 +227,7 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
           CoveredFace f;
           if (classifyFace(field, body, x, deep ? phiCentre : kNotDeep, h, curvature, mode_, &f)) {
             f.face = c;
+            f.weight = static_cast<float>(f.weight * gapFactor(boxWallDistance(x)));
             slabs[s].faces[a].push_back(f);
           }
         }
@@ -221,19 +261,27 @@ void ImmersedBoundary::assignSharedFaces() {
   // touching free spheres (gap 0.6 h) unstable (docs/VALIDATION.md, rheometer).
   for (int a = 0; a < 3; ++a) {
     const size_t n = mac_.kind(a).size();
+    constexpr float kFar = std::numeric_limits<float>::infinity();
     if (ownerPhi_[a].size() != n) {
-      ownerPhi_[a].assign(n, std::numeric_limits<float>::infinity());
+      ownerPhi_[a].assign(n, kFar);
+      otherPhi_[a].assign(n, kFar);
       owner_[a].assign(n, -1);
     }
     bool shared = false;
     for (size_t b = 0; b < covers_.size(); ++b)
       for (const CoveredFace& f : covers_[b].faces[a]) {
         shared = shared || owner_[a][f.face] >= 0;
-        if (f.phi < ownerPhi_[a][f.face]) {
-          ownerPhi_[a][f.face] = f.phi;
+        float& first = ownerPhi_[a][f.face];
+        if (f.phi < first) {
+          otherPhi_[a][f.face] = first;
+          first = f.phi;
           owner_[a][f.face] = static_cast<int>(b);
+        } else {
+          otherPhi_[a][f.face] = std::min(otherPhi_[a][f.face], f.phi);
         }
       }
+    // The owner keeps the face; its forcing fades within gapFull_ of the other body's surface
+    // (otherPhi_: that body's distance), as next to the box walls (coverBody).
     if (shared)
       tbb::parallel_for(size_t(0), covers_.size(), [&](size_t b) {
         auto& faces = covers_[b].faces[a];
@@ -242,10 +290,14 @@ void ImmersedBoundary::assignSharedFaces() {
                                      return owner_[a][f.face] != static_cast<int>(b);
                                    }),
                     faces.end());
+        for (CoveredFace& f : faces)
+          if (otherPhi_[a][f.face] < kFar)
+            f.weight = static_cast<float>(f.weight * gapFactor(otherPhi_[a][f.face]));
       });
     for (const BodyCover& c : covers_)  // reset only what was touched (no O(grid) clear)
       for (const CoveredFace& f : c.faces[a]) {
-        ownerPhi_[a][f.face] = std::numeric_limits<float>::infinity();
+        ownerPhi_[a][f.face] = kFar;
+        otherPhi_[a][f.face] = kFar;
         owner_[a][f.face] = -1;
       }
   }

@@ -156,6 +156,12 @@ class ImmersedBoundary {
   };
   void setLinks(std::vector<Link> links) { links_ = std::move(links); }
 
+  /// Fades the forcing of faces near another solid surface (a no-slip box wall, or another
+  /// body's surface for the faces two bodies cover): weight times 0 within freeCells of it, 1
+  /// beyond fullCells, linear between (fluid cells; both 0: off, the default). The face keeps
+  /// its lambda. Throws InputError unless 0 <= free < full.
+  void setGapFade(double freeCells, double fullCells);
+
   const std::vector<BodyCover>& covers() const { return covers_; }
   const std::vector<HydroLoad>& loads() const { return loads_; }
   /// sum lambda h^3 over the faces of component a: the body's volume as the grid sees it, m^3.
@@ -163,6 +169,11 @@ class ImmersedBoundary {
 
  private:
   BodyCover coverBody(const ImmersedBody& body) const;
+  /// Distance from x to the nearest no-slip (wall or inlet) face of the box, m (1e300: none).
+  double boxWallDistance(const Vec3& x) const;
+  /// The forcing's weight factor of a face at distance d from another solid surface (a box wall
+  /// or another body): 0 within gapFree_ of it, 1 beyond gapFull_, linear between (see the .cc).
+  double gapFactor(double d) const;
   /// Gives each face covered by several bodies to one of them (see the .cc).
   void assignSharedFaces();
 
@@ -207,6 +218,8 @@ class ImmersedBoundary {
   ForcingMode mode_;
   std::vector<BodyCover> covers_;
   std::array<std::vector<float>, 3> ownerPhi_;  ///< per face: smallest phi so far (assignSharedFaces)
+  std::array<std::vector<float>, 3> otherPhi_;  ///< per face: the second smallest (another body's)
+  double gapFree_ = 0, gapFull_ = 0;            ///< gapFactor's bounds, m
   std::array<std::vector<int>, 3> owner_;       ///< per face: its body, or -1
   std::vector<HydroLoad> loads_;
   std::vector<std::array<double, 6>> insideMomentum_;  // previous step: linear, angular

@@ -32,6 +32,8 @@ class MacGrid {
   std::shared_ptr<const BlockTopology> topologyPtr() const { return topo_; }
   const std::vector<uint8_t>& kind(int a) const { return kind_[a]; }
   double voxelSize() const { return topo_->voxelSize(); }
+  /// Box face f (x-, x+, y-, y+, z-, z+) as the case set it.
+  const BoundaryFace& boundaryFace(int f) const { return faces_[f]; }
   FaceField makeFaceField() const;
 
   /// Sets fixed faces to their prescribed values (walls 0 normal velocity, inlets).

@@ -68,6 +68,7 @@ hfdib_app_test(coupled_missing_shape 2 "key 'body.ball.shape' = \"rod\": no tabl
 hfdib_app_test(coupled_step_too_long 2 "time.dt_fixed = 0.1 s: fluid step dt = 0.1 s exceeds 1 x the rotational relaxation time .* of body.ball" run ${CASES}/coupled_tiny.toml -o @OUT@ --set time.dt_fixed=0.1)
 hfdib_app_test(coupled_fluid_gravity 2 "fluid.body_force = \\[0, 0, -9.81\\] has a component .* along dem.gravity" run ${CASES}/coupled_tiny.toml -o @OUT@ --set fluid.body_force=[0,0,-9.81])
 hfdib_app_test(coupled_body_too_small 2 "\\[shape.ball\\] \\(kind = \"sphere\"\\): its smallest dimension 0.003 m is 1.5 fluid cells .* at least 2 cells across" run ${CASES}/coupled_tiny.toml -o @OUT@ --set shape.ball.radius=0.0015)
+hfdib_app_test(coupled_bad_gap_fade 2 "coupling.gap_free_cells = 1 must be below coupling.gap_full_cells = 0.75 \\(or both 0: no fade\\)" run ${CASES}/coupled_tiny.toml -o @OUT@ --dry-run --set coupling.gap_free_cells=1)
 hfdib_app_test(coupled_no_restart 2 "coupled cases .* have no checkpoints" run ${CASES}/coupled_tiny.toml -o @OUT@ --restart ${OUT}/none.bin)
 
 # Every example case must stay valid (checked with --dry-run: nothing is written).

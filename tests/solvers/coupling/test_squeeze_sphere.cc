@@ -3,9 +3,9 @@
 // Re_p ~ 0.06). Quasi-steady Stokes flow: the drag balances the net weight at every gap h, so
 // lambda(h) = F_net / (6 pi mu a |v|) is the sphere's resistance factor, against Brenner's exact
 // series (1961, Chem. Eng. Sci. 16:242) for a sphere moving normal to a plane wall. This checks
-// the resolved near-wall drag of the HFDIB coupling down to a gap of one cell, the regime in
-// which a sub-grid lubrication force takes over (docs/VALIDATION.md, "Sub-grid lubrication in
-// the coupled solve"; the full table: scripts/squeeze_brenner.py).
+// the resolved near-wall drag of the HFDIB coupling down to a gap of one cell, and below it the
+// forcing's fade near the wall together with the sub-grid lubrication force, down to 0.08 cells
+// (docs/VALIDATION.md; the full table: scripts/squeeze_brenner.py).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -69,14 +69,16 @@ double measuredLambda(const std::vector<std::pair<double, double>>& t, double g)
   return 0;
 }
 
-TEST(SqueezeSphere, ResolvedDragAgainstBrenner) {
+TEST(SqueezeSphere, DragAgainstBrennerDownToContact) {
   ParameterSet p = makeParameterSet();
   const std::string source = std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/squeeze_sphere.toml";
   p.readFile(source);
-  // The resolved flow alone; dt = tau / 4 gives nu dt / h^2 = 0.53, the rheometer's value (at
-  // 4 tau, 8.5, the forcing slips and lambda is 15-30 % low: docs/VALIDATION.md).
-  for (const char* o : {"coupling.lubrication=false", "coupling.relaxation_fraction=0.25",
-                        "time.end=0.0165", "output.progress_every=100000"})
+  // dt = tau / 4 gives nu dt / h^2 = 0.53, the rheometer's value (at 4 tau, 8.5, the forcing
+  // slips and lambda is 15-30 % low: docs/VALIDATION.md). The case's defaults otherwise: the
+  // forcing fades within 0.25-0.75 cells of the floor, the sub-grid lubrication below 0.75
+  // cells. h = 0.02 a is reached at t = 0.036 s.
+  for (const char* o : {"coupling.relaxation_fraction=0.25", "time.end=0.04",
+                        "output.progress_every=100000"})
     p.applyOverride(o);
   RunOptions options;
   options.caseSource = source;
@@ -84,20 +86,22 @@ TEST(SqueezeSphere, ResolvedDragAgainstBrenner) {
   setVerbosity("quiet");
   runCoupledCase(p, options);
   const auto t = track(options.outputDir);
-  for (const double g : {1.5, 1.0, 0.5}) {  // h = 0.5 a is reached at t = 0.014 s
+  for (const double g : {1.0, 0.5, 0.15, 0.1, 0.05, 0.03, 0.02}) {
     const double lm = measuredLambda(t, g), lb = brenner(g);
-    fmt::print("h/a = {:.2f} ({:.1f} cells): lambda {:.4f}, Brenner {:.4f}, ratio {:.4f}\n", g,
+    fmt::print("h/a = {:.2f} ({:.2f} cells): lambda {:.4f}, Brenner {:.4f}, ratio {:.4f}\n", g,
                g * 4, lm, lb, lm / lb);
-    if (g == 1.0 || g == 0.5) {
-      // 5 %: gaps of 4 and 2 cells. The box (periodic sides 4 D, a lid 2.5 D above the sphere)
-      // adds resistance (+2.8 % at h = 1.5 a, where Brenner's wall effect is smaller), the
-      // resolution at 8 cells/D removes some (the Stokes drag of a fixed sphere at 8 cells/D is
-      // a few % low); measured 0.992 and 0.952.
-      const bool ok = std::abs(lm / lb - 1) <= 0.05;
-      test::recordValidation(fmt::format("squeeze_sphere_h{:.1f}a", g), "lambda_over_brenner",
-                             lm / lb, 1.0, 0.05, "-", ok);
-      EXPECT_TRUE(ok) << "h/a = " << g;
-    }
+    // 5 % at gaps of 4 and 2 cells, the resolved flow alone: the box (periodic sides 4 D, a lid
+    // 2.5 D above the sphere) adds resistance (+2.8 % at h = 1.5 a, where Brenner's wall effect
+    // is smaller), the resolution at 8 cells/D removes some (a fixed sphere's Stokes drag at 8
+    // cells/D is a few % low); measured 0.992 and 0.952. 12 % from 0.6 cells to 0.08 cells,
+    // resolved + sub-grid: the resolved flow's own deficit between 1 and 0.5 cells (0.90 at
+    // 1 cell, before the lubrication starts) is what remains; measured 0.912 at 0.6 cells and
+    // 0.99-1.04 below 0.4 cells. Before the fade the sphere stopped at 0.33 cells (h = 0.08 a).
+    const double tolerance = g >= 0.5 ? 0.05 : 0.12;
+    const bool ok = lm > 0 && std::abs(lm / lb - 1) <= tolerance;
+    test::recordValidation(fmt::format("squeeze_sphere_h{:g}a", g), "lambda_over_brenner",
+                           lm / lb, 1.0, tolerance, "-", ok);
+    EXPECT_TRUE(ok) << "h/a = " << g;
   }
 }
 
