@@ -19,6 +19,7 @@
 #include "engine/Log.h"
 #include "solvers/CoupledRun.h"
 #include "solvers/Simulation.h"
+#include "tests/support/CsvTable.h"
 #include "tests/support/ValidationSummary.h"
 
 namespace hfdib {
@@ -43,18 +44,11 @@ double brenner(double gapOverA) {
 
 /// (h / a, settling speed) per row of bodies.csv, in time order.
 std::vector<std::pair<double, double>> track(const std::string& dir) {
-  std::ifstream in(dir + "/bodies.csv");
-  std::string line;
-  std::getline(in, line);  // time,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,...
+  const test::CsvTable t = test::readCsv(dir + "/bodies.csv");
+  const size_t z = t.column("z"), vz = t.column("vz");
   std::vector<std::pair<double, double>> out;
-  while (std::getline(in, line)) {
-    std::vector<double> v;
-    for (size_t at = 0, next; at <= line.size(); at = next + 1) {
-      next = std::min(line.find(',', at), line.size());
-      v.push_back(std::atof(line.substr(at, next - at).c_str()));
-    }
-    if (v.size() > 11) out.emplace_back((v[4] - kA) / kA, -v[11]);
-  }
+  for (const std::vector<double>& v : t.rows)
+    if (v.size() > std::max(z, vz)) out.emplace_back((v[z] - kA) / kA, -v[vz]);
   return out;
 }
 
