@@ -22,17 +22,31 @@ import sys
 import numpy as np
 
 
-def brenner(h_over_a, terms=200):
+def _series(h_over_a, bracket, terms):
+    """4/3 sinh(al) sum_n n(n+1)/((2n-1)(2n+3)) (bracket(n, al) - 1), cosh(al) = 1 + h/a."""
     al = math.acosh(1 + h_over_a)
     s = 0.0
     for n in range(1, terms + 1):
-        num = 2 * math.sinh((2 * n + 1) * al) + (2 * n + 1) * math.sinh(2 * al)
-        den = 4 * math.sinh((n + 0.5) * al) ** 2 - (2 * n + 1) ** 2 * math.sinh(al) ** 2
-        term = n * (n + 1) / ((2 * n - 1) * (2 * n + 3)) * (num / den - 1)
+        term = n * (n + 1) / ((2 * n - 1) * (2 * n + 3)) * (bracket(n, al) - 1)
         s += term
-        if abs(term) < 1e-14 * abs(s):
+        if abs(term) < 1e-15 * abs(s):
             break
     return 4.0 / 3.0 * math.sinh(al) * s
+
+
+def brenner(h_over_a, terms=400):
+    """Sphere moving normal to a rigid plane (no-slip) at gap h."""
+    return _series(h_over_a, lambda n, al: (
+        (2 * math.sinh((2 * n + 1) * al) + (2 * n + 1) * math.sinh(2 * al)) /
+        (4 * math.sinh((n + 0.5) * al) ** 2 - (2 * n + 1) ** 2 * math.sinh(al) ** 2)), terms)
+
+
+def brenner_free(h_over_a, terms=400):
+    """Sphere moving normal to a free surface at distance h: by symmetry, each of two equal
+    spheres approaching each other with a gap 2 h (Maude 1961)."""
+    return _series(h_over_a, lambda n, al: (
+        (4 * math.cosh((n + 0.5) * al) ** 2 + (2 * n + 1) ** 2 * math.sinh(al) ** 2) /
+        (2 * math.sinh((2 * n + 1) * al) - (2 * n + 1) * math.sinh(2 * al))), terms)
 
 
 def main(argv):
