@@ -225,7 +225,7 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
   if (implicit) r.coupled->setLubrication(lubrication);
   const double gapFree = p.getReal("coupling.gap_free_cells");
   const double gapFull = p.getReal("coupling.gap_full_cells");
-  if (!(gapFree == 0 && gapFull == 0) && !(gapFull > gapFree))
+  if (!coupling::ImmersedBoundary::gapFadeValid(gapFree, gapFull))
     throw InputError(fmt::format("{}coupling.gap_free_cells = {} must be below "
                                  "coupling.gap_full_cells = {} (or both 0: no fade)",
                                  at(p, "coupling.gap_full_cells"), gapFree, gapFull));

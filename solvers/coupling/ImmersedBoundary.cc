@@ -142,29 +142,27 @@ ImmersedBoundary::ImmersedBoundary(const MacGrid& mac, double fluidDensity, Forc
     : mac_(mac), density_(fluidDensity), mode_(mode) {}
 
 void ImmersedBoundary::setGapFade(double freeCells, double fullCells) {
-  if (fullCells == 0 && freeCells == 0) {
-    gapFree_ = gapFull_ = 0;
-    return;
-  }
-  if (!(freeCells >= 0) || !(fullCells > freeCells))
+  if (!gapFadeValid(freeCells, fullCells))
     throw InputError(fmt::format("gap fade: need 0 <= free ({}) < full ({}) cells, or both 0 (off)",
                                  freeCells, fullCells));
   gapFree_ = freeCells * mac_.voxelSize();
   gapFull_ = fullCells * mac_.voxelSize();
-}
-
-double ImmersedBoundary::boxWallDistance(const Vec3& x) const {
+  wallPlanes_.clear();
+  if (gapFull_ <= 0) return;  // off: no face is faded, none looks for a wall
   const BlockTopology& topo = mac_.topology();
-  double d = 1e300;
   for (int b = 0; b < 3; ++b) {
     if (topo.periodic()[b]) continue;
-    const double length = topo.cells()[b] * topo.voxelSize();
     for (int side = 0; side < 2; ++side) {
       const BoundaryType t = mac_.boundaryFace(2 * b + side).type;
       if (t == BoundaryType::Wall || t == BoundaryType::Inlet)
-        d = std::min(d, side ? length - x[b] : x[b]);
+        wallPlanes_.push_back({b, side ? topo.cells()[b] * topo.voxelSize() : 0.0});
     }
   }
+}
+
+double ImmersedBoundary::boxWallDistance(const Vec3& x) const {
+  double d = 1e300;
+  for (const WallPlane& w : wallPlanes_) d = std::min(d, std::abs(x[w.axis] - w.position));
   return d;
 }
 
@@ -227,7 +225,8 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
           CoveredFace f;
           if (classifyFace(field, body, x, deep ? phiCentre : kNotDeep, h, curvature, mode_, &f)) {
             f.face = c;
-            f.weight = static_cast<float>(f.weight * gapFactor(boxWallDistance(x)));
+            if (!wallPlanes_.empty())
+              f.weight = static_cast<float>(f.weight * gapFactor(boxWallDistance(x)));
             slabs[s].faces[a].push_back(f);
           }
         }
@@ -290,9 +289,10 @@ void ImmersedBoundary::assignSharedFaces() {
                                      return owner_[a][f.face] != static_cast<int>(b);
                                    }),
                     faces.end());
-        for (CoveredFace& f : faces)
-          if (otherPhi_[a][f.face] < kFar)
-            f.weight = static_cast<float>(f.weight * gapFactor(otherPhi_[a][f.face]));
+        if (gapFull_ > 0)
+          for (CoveredFace& f : faces)
+            if (otherPhi_[a][f.face] < kFar)
+              f.weight = static_cast<float>(f.weight * gapFactor(otherPhi_[a][f.face]));
       });
     for (const BodyCover& c : covers_)  // reset only what was touched (no O(grid) clear)
       for (const CoveredFace& f : c.faces[a]) {

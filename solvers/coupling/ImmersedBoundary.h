@@ -159,8 +159,12 @@ class ImmersedBoundary {
   /// Fades the forcing of faces near another solid surface (a no-slip box wall, or another
   /// body's surface for the faces two bodies cover): weight times 0 within freeCells of it, 1
   /// beyond fullCells, linear between (fluid cells; both 0: off, the default). The face keeps
-  /// its lambda. Throws InputError unless 0 <= free < full.
+  /// its lambda. Throws InputError unless gapFadeValid.
   void setGapFade(double freeCells, double fullCells);
+  /// Whether (free, full) is a fade setGapFade accepts: 0 <= free < full, or both 0 (off).
+  static bool gapFadeValid(double freeCells, double fullCells) {
+    return (freeCells == 0 && fullCells == 0) || (freeCells >= 0 && fullCells > freeCells);
+  }
 
   const std::vector<BodyCover>& covers() const { return covers_; }
   const std::vector<HydroLoad>& loads() const { return loads_; }
@@ -219,7 +223,13 @@ class ImmersedBoundary {
   std::vector<BodyCover> covers_;
   std::array<std::vector<float>, 3> ownerPhi_;  ///< per face: smallest phi so far (assignSharedFaces)
   std::array<std::vector<float>, 3> otherPhi_;  ///< per face: the second smallest (another body's)
-  double gapFree_ = 0, gapFull_ = 0;            ///< gapFactor's bounds, m
+  double gapFree_ = 0, gapFull_ = 0;            ///< gapFactor's bounds, m (0: no fade)
+  /// The box's no-slip faces as planes x[axis] = position (set with the fade).
+  struct WallPlane {
+    int axis = 0;
+    double position = 0;
+  };
+  std::vector<WallPlane> wallPlanes_;
   std::array<std::vector<int>, 3> owner_;       ///< per face: its body, or -1
   std::vector<HydroLoad> loads_;
   std::vector<std::array<double, 6>> insideMomentum_;  // previous step: linear, angular

@@ -84,7 +84,8 @@ TEST(Rheometer, DiluteSpheresEinstein) {
   }
   if (std::getenv("HFDIB_RHEO_VM")) o.push_back(fmt::format("coupling.virtual_mass={}", envOr("HFDIB_RHEO_VM", 1)));
   if (std::getenv("HFDIB_RHEO_PHI")) o.push_back(fmt::format("rheometer.volume_fraction={}", envOr("HFDIB_RHEO_PHI", 0.05)));
-  const nlohmann::json j = run(exampleCase(o), fmt::format("dilute_{}cpd", int(cpd)));
+  const std::string name = fmt::format("dilute_{}cpd", int(cpd));
+  const nlohmann::json j = run(exampleCase(o), name);
   const double phi = j["volume_fraction"];
   const double einstein = 1 + 2.5 * phi, batchelor = einstein + 6.2 * phi * phi;
   double eta[2] = {0, 0};
@@ -104,9 +105,8 @@ TEST(Rheometer, DiluteSpheresEinstein) {
   // The primary estimate must be steady: its means over strains 1-3 and 3-5 agree within 0.5 %
   // (a quarter of the 2 % figure). MSER-5's flag is printed, not asserted: on this series (per
   // strain unit 1.133-1.135, batch noise ~0.04 %) it reads a 0.1 % drift as "not steady".
-  const test::CsvTable series = test::readCsv(test::validationDir("rheology/dilute_" +
-                                                                  std::to_string(int(cpd)) + "cpd") +
-                                              "/rheology.csv");
+  const test::CsvTable series =
+      test::readCsv(test::validationDir("rheology/" + name) + "/rheology.csv");
   const std::vector<double> st = series.values("strain"), bulk = series.values("eta_r_stresslet");
   double sum[2] = {0, 0};
   int count[2] = {0, 0};
