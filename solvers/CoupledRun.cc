@@ -62,14 +62,17 @@ void declareCoupledParameters(ParameterSet& p) {
   p.declareReal("coupling.lubrication_cutoff", 0.75, 0.1, 4.0, "cells",
                 "Coupled runs with coupling.lubrication: the cut-off gap h_c in fluid cells. 0.75 "
                 "(= coupling.gap_full_cells) is calibrated on a sphere settling onto a plane at 8 "
-                "cells/D: within 10 % of Brenner's exact drag from h = 1.5 a to 0.02 a "
+                "cells/D: within 10 % of Brenner's exact drag from h = 1.5 a to 0.02 a; between "
+                "two spheres within 5 % of the exact resistance below 0.5 cells of gap "
                 "(docs/VALIDATION.md).");
   p.declareReal("coupling.gap_free_cells", 0.25, 0.0, 4.0, "cells",
-                "Coupled runs: faces closer than this to another solid surface (a no-slip box "
-                "wall, or another body) are not forced; their forcing grows linearly to full "
-                "weight at coupling.gap_full_cells. Without the fade the faces of a sub-cell gap, "
-                "forced towards both surfaces, block the squeeze flow (a sphere stopped 0.33 "
-                "cells from a plane). 0 and 0: off.");
+                "Coupled runs: faces closer than this to another solid surface are not forced; "
+                "their forcing grows linearly to full weight at coupling.gap_full_cells. The "
+                "distance is the face's from a no-slip box wall, or half the gap across the face "
+                "between two bodies. Without the fade the faces of a sub-cell gap, forced towards "
+                "both surfaces, block the squeeze flow (a sphere stopped 0.33 cells from a "
+                "plane; two spheres 0.4 cells apart met 3.7x their exact resistance). 0 and 0: "
+                "off.");
   p.declareReal("coupling.gap_full_cells", 0.75, 0.0, 4.0, "cells",
                 "Coupled runs: the distance from another solid surface beyond which faces are "
                 "forced at full weight (see coupling.gap_free_cells; must exceed it).");

@@ -73,7 +73,8 @@ struct CellCurvature {
   }
 };
 
-/// lambda, weight, phi, normal and arm of the face at x (false: not covered). deepPhi: the
+/// lambda, weight, phi, normal and arm of the face at x (false: not covered; f->phi is set
+/// either way, unless the whole cell is inside the body, which covers it). deepPhi: the
 /// cell-centre distance when the whole cell is inside the body (lambda = 1, no lookup), else
 /// kNotDeep. curvature: the face's cell (see CellCurvature).
 bool classifyFace(const BodyDistance& field, const ImmersedBody& body, const Vec3& x,
@@ -85,6 +86,7 @@ bool classifyFace(const BodyDistance& field, const ImmersedBody& body, const Vec
   if (deepPhi == kNotDeep) {
     Vec3 g;
     phi = field.distanceAndGradient(body.pose.toBody(x), &g);
+    f->phi = static_cast<float>(phi);
     if (phi >= reach) return false;
     const double norm = g.norm();
     if (norm > 0) n = body.pose.rotation * g / norm;
@@ -178,10 +180,27 @@ double ImmersedBoundary::gapFactor(double d) const {
   return d >= gapFull_ ? 1.0 : (d - gapFree_) / (gapFull_ - gapFree_);
 }
 
-BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
+double ImmersedBoundary::pairGapFactor(double phiOwn, double phiOther) const {
+  // Between two bodies the gap across a face is phiOwn + phiOther, and each body's share of it,
+  // half, is its distance from the mid-plane, the plane the squeeze flow leaves by (for equal
+  // spheres, exactly a free surface by symmetry). That half gap takes the place of the distance
+  // to a box wall. The face's distance from the other surface alone (session 11) hardly faded
+  // anything: when the mid-plane lies on a face plane, the faces carrying the outflow sit half
+  // a cell from it, inside the bodies, and two spheres 0.4 cells apart met 3.7x the exact
+  // resistance (docs/VALIDATION.md, two spheres squeezed together). The body's interior beyond
+  // a cell's reach keeps its full weight.
+  const double reach = 0.5 * std::sqrt(3.0) * mac_.voxelSize();
+  return phiOwn <= -reach ? 1.0 : gapFactor(0.5 * (phiOwn + phiOther));
+}
+
+BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body, bool withNear) const {
   const BlockTopology& topo = mac_.topology();
   const double h = topo.voxelSize();
   const double reach = 0.5 * std::sqrt(3.0) * h;  // centre-to-corner distance of a cell
+  // Faces a neighbour may own within gapFull_ of this surface: the neighbour covers faces up
+  // to reach outside its own surface.
+  const double band = withNear ? reach + gapFull_ : reach;
+  const int pad = 1 + static_cast<int>(std::ceil((band - reach) / h));
   if (body.levelSet.halfWidth() < reach)
     throw InputError(fmt::format(
         "immersed body: the level-set narrow band ({:.3g} m) is narrower than the fluid cell "
@@ -191,8 +210,8 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
                                 [&](const Vec3& p) { return body.pose.toWorld(p); });
   std::array<int, 3> lo{}, hi{};
   for (int a = 0; a < 3; ++a) {
-    lo[a] = static_cast<int>(std::floor(box.min[a] / h)) - 1;
-    hi[a] = static_cast<int>(std::ceil(box.max[a] / h)) + 1;
+    lo[a] = static_cast<int>(std::floor(box.min[a] / h)) - pad;
+    hi[a] = static_cast<int>(std::ceil(box.max[a] / h)) + pad;
   }
   const int nx = hi[0] - lo[0] + 1;
   const double delta = body.levelSet.voxelSize();
@@ -215,7 +234,7 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
         const Vec3 centre((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h);
         const Vec3 centreBody = body.pose.toBody(centre);
         const double phiCentre = field.distance(centreBody);
-        if (phiCentre >= reach + 0.5 * h) continue;
+        if (phiCentre >= band + 0.5 * h) continue;
         const bool deep = phiCentre <= -reach - 0.5 * h;
         CellCurvature curvature{field, centreBody, delta};
         for (int a = 0; a < 3; ++a) {
@@ -228,6 +247,8 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
             if (!wallPlanes_.empty())
               f.weight = static_cast<float>(f.weight * gapFactor(boxWallDistance(x)));
             slabs[s].faces[a].push_back(f);
+          } else if (withNear && f.phi < band) {
+            slabs[s].near[a].push_back({c, f.phi});
           }
         }
       }
@@ -239,6 +260,9 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
     out.faces[a].reserve(n);
     for (const BodyCover& s : slabs)
       out.faces[a].insert(out.faces[a].end(), s.faces[a].begin(), s.faces[a].end());
+    if (withNear)
+      for (const BodyCover& s : slabs)
+        out.near[a].insert(out.near[a].end(), s.near[a].begin(), s.near[a].end());
   }
   return out;
 }
@@ -250,7 +274,9 @@ void ImmersedBoundary::project(const std::vector<ImmersedBody>& bodies) {
   }
   covers_.resize(bodies.size());
   // Bodies in parallel (each cover is itself built in parallel slabs, in a fixed order).
-  tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) { covers_[b] = coverBody(bodies[b]); });
+  const bool withNear = gapFull_ > 0 && bodies.size() > 1;
+  tbb::parallel_for(size_t(0), bodies.size(),
+                    [&](size_t b) { covers_[b] = coverBody(bodies[b], withNear); });
   if (bodies.size() > 1) assignSharedFaces();
 }
 
@@ -279,6 +305,13 @@ void ImmersedBoundary::assignSharedFaces() {
           otherPhi_[a][f.face] = std::min(otherPhi_[a][f.face], f.phi);
         }
       }
+    // Faces another body owns that lie near this one's surface without its covering them.
+    for (const BodyCover& c : covers_)
+      for (const NearFace& f : c.near[a])
+        if (owner_[a][f.face] >= 0) {
+          shared = true;
+          otherPhi_[a][f.face] = std::min(otherPhi_[a][f.face], f.phi);
+        }
     // The owner keeps the face; its forcing fades within gapFull_ of the other body's surface
     // (otherPhi_: that body's distance), as next to the box walls (coverBody).
     if (shared)
@@ -292,14 +325,16 @@ void ImmersedBoundary::assignSharedFaces() {
         if (gapFull_ > 0)
           for (CoveredFace& f : faces)
             if (otherPhi_[a][f.face] < kFar)
-              f.weight = static_cast<float>(f.weight * gapFactor(otherPhi_[a][f.face]));
+              f.weight = static_cast<float>(f.weight * pairGapFactor(f.phi, otherPhi_[a][f.face]));
       });
-    for (const BodyCover& c : covers_)  // reset only what was touched (no O(grid) clear)
+    for (const BodyCover& c : covers_) {  // reset only what was touched (no O(grid) clear)
       for (const CoveredFace& f : c.faces[a]) {
         ownerPhi_[a][f.face] = kFar;
         otherPhi_[a][f.face] = kFar;
         owner_[a][f.face] = -1;
       }
+      for (const NearFace& f : c.near[a]) otherPhi_[a][f.face] = kFar;
+    }
   }
 }
 

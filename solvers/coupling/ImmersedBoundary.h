@@ -98,8 +98,18 @@ enum class ForcingMode {
   Interpolated,
 };
 
+/// A face near a body's surface that the body does not cover (0 < weight fails), kept only for
+/// the gap fade between bodies: its signed distance from that body's surface.
+struct NearFace {
+  int64_t face = 0;
+  float phi = 0;  ///< m
+};
+
 struct BodyCover {
   std::array<std::vector<CoveredFace>, 3> faces;
+  /// With the gap fade on and several bodies: the faces within gapFull + sqrt(3)/2 h of the
+  /// surface that are not covered (ImmersedBoundary::assignSharedFaces reads them).
+  std::array<std::vector<NearFace>, 3> near;
 };
 
 struct HydroLoad {
@@ -156,10 +166,12 @@ class ImmersedBoundary {
   };
   void setLinks(std::vector<Link> links) { links_ = std::move(links); }
 
-  /// Fades the forcing of faces near another solid surface (a no-slip box wall, or another
-  /// body's surface for the faces two bodies cover): weight times 0 within freeCells of it, 1
-  /// beyond fullCells, linear between (fluid cells; both 0: off, the default). The face keeps
-  /// its lambda. Throws InputError unless gapFadeValid.
+  /// Fades the forcing of faces near another solid surface: weight times 0 within freeCells of
+  /// it, 1 beyond fullCells, linear between (fluid cells; both 0: off, the default). Near a
+  /// no-slip box wall the distance is the face's from the wall; between two bodies it is half
+  /// the gap across the face (pairGapFactor), for faces within a cell's reach inside the owner
+  /// and within fullCells + reach of the other surface. The face keeps its lambda. Throws
+  /// InputError unless gapFadeValid.
   void setGapFade(double freeCells, double fullCells);
   /// Whether (free, full) is a fade setGapFade accepts: 0 <= free < full, or both 0 (off).
   static bool gapFadeValid(double freeCells, double fullCells) {
@@ -172,12 +184,16 @@ class ImmersedBoundary {
   double solidVolume(int body, int a = 0) const;
 
  private:
-  BodyCover coverBody(const ImmersedBody& body) const;
+  /// withNear: also the faces near the surface it does not cover (BodyCover::near).
+  BodyCover coverBody(const ImmersedBody& body, bool withNear) const;
   /// Distance from x to the nearest no-slip (wall or inlet) face of the box, m (1e300: none).
   double boxWallDistance(const Vec3& x) const;
   /// The forcing's weight factor of a face at distance d from another solid surface (a box wall
   /// or another body): 0 within gapFree_ of it, 1 beyond gapFull_, linear between (see the .cc).
   double gapFactor(double d) const;
+  /// The same factor for a face one body owns at distance phiOwn from its surface and
+  /// phiOther from another body's: of half the gap across the face (see the .cc).
+  double pairGapFactor(double phiOwn, double phiOther) const;
   /// Gives each face covered by several bodies to one of them (see the .cc).
   void assignSharedFaces();
 

@@ -43,6 +43,9 @@ hfdib_add_test(NAME coupling_periodic_array LABEL long TIMEOUT 7200
 hfdib_add_test(NAME coupling_squeeze_sphere LABEL validation TIMEOUT 600
   SOURCES coupling/test_squeeze_sphere.cc LIBS hfdib_solvers)
 target_compile_definitions(coupling_squeeze_sphere PRIVATE HFDIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hfdib_add_test(NAME coupling_squeeze_pair LABEL validation TIMEOUT 600
+  SOURCES coupling/test_squeeze_pair.cc LIBS hfdib_solvers)
+target_compile_definitions(coupling_squeeze_pair PRIVATE HFDIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hfdib_add_test(NAME coupling_couette_sphere LABEL validation TIMEOUT 900
   FILTER "CouetteSphere.*:-CouetteSphere.MigratesToTheCentrePlane"
   TESTNAME coupling_couette_sphere SOURCES coupling/test_couette_sphere.cc

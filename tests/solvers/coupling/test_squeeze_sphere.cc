@@ -18,6 +18,7 @@
 #include "engine/Log.h"
 #include "solvers/CoupledRun.h"
 #include "solvers/Simulation.h"
+#include "tests/solvers/coupling/BrennerSeries.h"
 #include "tests/support/CsvTable.h"
 #include "tests/support/ValidationSummary.h"
 
@@ -25,21 +26,6 @@ namespace hfdib {
 namespace {
 
 constexpr double kA = 5e-4, kMu = 1.0, kNetForce = 1000 * 4.0 / 3.0 * std::numbers::pi * kA * kA * kA * 2000;
-
-/// Brenner's resistance factor at gap h / a.
-double brenner(double gapOverA) {
-  const double al = std::acosh(1 + gapOverA);
-  double sum = 0;
-  for (int n = 1; n < 400; ++n) {
-    const double num = 2 * std::sinh((2 * n + 1) * al) + (2 * n + 1) * std::sinh(2 * al);
-    const double den = 4 * std::pow(std::sinh((n + 0.5) * al), 2) -
-                       std::pow((2 * n + 1) * std::sinh(al), 2);
-    const double term = n * (n + 1.0) / ((2 * n - 1.0) * (2 * n + 3.0)) * (num / den - 1);
-    sum += term;
-    if (std::abs(term) < 1e-14 * std::abs(sum)) break;
-  }
-  return 4.0 / 3.0 * std::sinh(al) * sum;
-}
 
 /// (h / a, settling speed) per row of bodies.csv, in time order.
 std::vector<std::pair<double, double>> track(const std::string& dir) {
@@ -80,7 +66,7 @@ TEST(SqueezeSphere, DragAgainstBrennerDownToContact) {
   runCoupledCase(p, options);
   const auto t = track(options.outputDir);
   for (const double g : {1.0, 0.5, 0.15, 0.1, 0.05, 0.03, 0.02}) {
-    const double lm = measuredLambda(t, g), lb = brenner(g);
+    const double lm = measuredLambda(t, g), lb = test::brennerWall(g);
     fmt::print("h/a = {:.2f} ({:.2f} cells): lambda {:.4f}, Brenner {:.4f}, ratio {:.4f}\n", g,
                g * 4, lm, lb, lm / lb);
     // 5 % at gaps of 4 and 2 cells, the resolved flow alone: the box (periodic sides 4 D, a lid
