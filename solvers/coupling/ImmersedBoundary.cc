@@ -58,6 +58,7 @@ struct BodyDistance {
 };
 
 constexpr double kNotDeep = 1e300;
+constexpr float kFarDistance = std::numeric_limits<float>::infinity();
 
 /// kappa_1 + kappa_2 of one fluid cell, taken once at its centre when a face first needs it:
 /// the curvature changes by O(h / R) over the cell and enters lambda only through the plane
@@ -193,14 +194,10 @@ double ImmersedBoundary::pairGapFactor(double phiOwn, double phiOther) const {
   return phiOwn <= -reach ? 1.0 : gapFactor(0.5 * (phiOwn + phiOther));
 }
 
-BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body, bool withNear) const {
+BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
   const BlockTopology& topo = mac_.topology();
   const double h = topo.voxelSize();
   const double reach = 0.5 * std::sqrt(3.0) * h;  // centre-to-corner distance of a cell
-  // Faces a neighbour may own within gapFull_ of this surface: the neighbour covers faces up
-  // to reach outside its own surface.
-  const double band = withNear ? reach + gapFull_ : reach;
-  const int pad = 1 + static_cast<int>(std::ceil((band - reach) / h));
   if (body.levelSet.halfWidth() < reach)
     throw InputError(fmt::format(
         "immersed body: the level-set narrow band ({:.3g} m) is narrower than the fluid cell "
@@ -210,8 +207,8 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body, bool withNear) c
                                 [&](const Vec3& p) { return body.pose.toWorld(p); });
   std::array<int, 3> lo{}, hi{};
   for (int a = 0; a < 3; ++a) {
-    lo[a] = static_cast<int>(std::floor(box.min[a] / h)) - pad;
-    hi[a] = static_cast<int>(std::ceil(box.max[a] / h)) + pad;
+    lo[a] = static_cast<int>(std::floor(box.min[a] / h)) - 1;
+    hi[a] = static_cast<int>(std::ceil(box.max[a] / h)) + 1;
   }
   const int nx = hi[0] - lo[0] + 1;
   const double delta = body.levelSet.voxelSize();
@@ -234,7 +231,7 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body, bool withNear) c
         const Vec3 centre((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h);
         const Vec3 centreBody = body.pose.toBody(centre);
         const double phiCentre = field.distance(centreBody);
-        if (phiCentre >= band + 0.5 * h) continue;
+        if (phiCentre >= reach + 0.5 * h) continue;
         const bool deep = phiCentre <= -reach - 0.5 * h;
         CellCurvature curvature{field, centreBody, delta};
         for (int a = 0; a < 3; ++a) {
@@ -247,8 +244,6 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body, bool withNear) c
             if (!wallPlanes_.empty())
               f.weight = static_cast<float>(f.weight * gapFactor(boxWallDistance(x)));
             slabs[s].faces[a].push_back(f);
-          } else if (withNear && f.phi < band) {
-            slabs[s].near[a].push_back({c, f.phi});
           }
         }
       }
@@ -260,9 +255,6 @@ BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body, bool withNear) c
     out.faces[a].reserve(n);
     for (const BodyCover& s : slabs)
       out.faces[a].insert(out.faces[a].end(), s.faces[a].begin(), s.faces[a].end());
-    if (withNear)
-      for (const BodyCover& s : slabs)
-        out.near[a].insert(out.near[a].end(), s.near[a].begin(), s.near[a].end());
   }
   return out;
 }
@@ -274,67 +266,124 @@ void ImmersedBoundary::project(const std::vector<ImmersedBody>& bodies) {
   }
   covers_.resize(bodies.size());
   // Bodies in parallel (each cover is itself built in parallel slabs, in a fixed order).
-  const bool withNear = gapFull_ > 0 && bodies.size() > 1;
-  tbb::parallel_for(size_t(0), bodies.size(),
-                    [&](size_t b) { covers_[b] = coverBody(bodies[b], withNear); });
-  if (bodies.size() > 1) assignSharedFaces();
+  tbb::parallel_for(size_t(0), bodies.size(), [&](size_t b) { covers_[b] = coverBody(bodies[b]); });
+  if (bodies.size() > 1) assignSharedFaces(bodies);
 }
 
-void ImmersedBoundary::assignSharedFaces() {
+namespace {
+
+/// Radius about the body centre of a sphere holding the body's surface: exact for a sphere,
+/// else the corner of the level set's box less its band.
+double surfaceRadius(const ImmersedBody& body) {
+  if (body.sphereRadius > 0) return body.sphereRadius;
+  const Aabb box = body.levelSet.bounds();
+  const double band = body.levelSet.halfWidth();
+  Vec3 corner;
+  for (int a = 0; a < 3; ++a)
+    corner[a] = std::max(std::abs(box.min[a] + band), std::abs(box.max[a] - band));
+  return corner.norm();
+}
+
+}  // namespace
+
+std::vector<std::array<std::vector<float>, 3>> ImmersedBoundary::otherSurfaceDistances(
+    const std::vector<ImmersedBody>& bodies) const {
+  const BlockTopology& topo = mac_.topology();
+  const double h = topo.voxelSize(), reach = 0.5 * std::sqrt(3.0) * h;
+  const double band = reach + gapFull_;
+  const size_t n = bodies.size();
+  std::vector<double> radius(n);
+  for (size_t b = 0; b < n; ++b) radius[b] = surfaceRadius(bodies[b]);
+  std::vector<std::array<std::vector<float>, 3>> out(n);
+  // Each body's faces in parallel, its neighbours one by one (no two tasks write one list).
+  // The O(N^2) test of the centres is ~1e5 distances for 300 bodies, below the covers' cost.
+  tbb::parallel_for(size_t(0), n, [&](size_t self) {
+    const ImmersedBody& me = bodies[self];
+    // The faces that may fade: within a cell's reach inside this body, or outside it.
+    std::array<std::vector<std::pair<size_t, Vec3>>, 3> candidates;
+    double reachOut = 0;  // how far from this body's centre a covered face lies, at most
+    for (int a = 0; a < 3; ++a) {
+      const std::vector<CoveredFace>& faces = covers_[self].faces[a];
+      out[self][a].assign(faces.size(), kFarDistance);
+      for (size_t i = 0; i < faces.size(); ++i)
+        if (faces[i].phi > -reach) {
+          const Vec3 r(faces[i].r[0], faces[i].r[1], faces[i].r[2]);
+          candidates[a].emplace_back(i, me.pose.position_m + r);
+          reachOut = std::max(reachOut, r.norm());
+        }
+    }
+    for (size_t other = 0; other < n; ++other) {
+      if (other == self) continue;
+      const ImmersedBody& it = bodies[other];
+      // The other body's image nearest this one along the periodic axes.
+      Vec3 centre = it.pose.position_m;
+      for (int b = 0; b < 3; ++b)
+        if (topo.periodic()[b]) {
+          const double length = topo.cells()[b] * h;
+          centre[b] -= length * std::round((centre[b] - me.pose.position_m[b]) / length);
+        }
+      const double within = radius[other] + band;  // a face farther from its centre is far
+      if ((centre - me.pose.position_m).norm() > reachOut + within) continue;
+      RigidPose pose = it.pose;
+      pose.position_m = centre;
+      std::unique_ptr<LevelSetSampler> sampler;
+      if (!it.dense && !(it.sphereRadius > 0)) sampler = std::make_unique<LevelSetSampler>(it.levelSet);
+      const BodyDistance field{sampler.get(), it.dense, it.sphereRadius};
+      // Beyond its narrow band a level set reads its band's half-width, not the distance.
+      const double known = it.sphereRadius > 0 ? band : std::min(band, it.levelSet.halfWidth());
+      for (int a = 0; a < 3; ++a)
+        for (const auto& [i, x] : candidates[a]) {
+          if ((x - centre).squaredNorm() > within * within) continue;
+          const double d = field.distance(pose.toBody(x));
+          if (d < known) out[self][a][i] = std::min(out[self][a][i], static_cast<float>(d));
+        }
+    }
+  });
+  return out;
+}
+
+void ImmersedBoundary::assignSharedFaces(const std::vector<ImmersedBody>& bodies) {
   // A face covered by several bodies belongs to the one whose surface it is deepest inside
   // (smallest phi; the lower index on a tie): forcing it towards two targets made two nearly
-  // touching free spheres (gap 0.6 h) unstable (docs/VALIDATION.md, rheometer).
+  // touching free spheres (gap 0.6 h) unstable (docs/VALIDATION.md, rheometer). With the fade
+  // on, each body's faces near another body's surface fade by the gap between them
+  // (pairGapFactor; otherSurfaceDistances), whether or not that body covers them too.
+  const bool fade = gapFull_ > 0;
+  const auto other = fade ? otherSurfaceDistances(bodies)
+                          : std::vector<std::array<std::vector<float>, 3>>();
   for (int a = 0; a < 3; ++a) {
     const size_t n = mac_.kind(a).size();
-    constexpr float kFar = std::numeric_limits<float>::infinity();
     if (ownerPhi_[a].size() != n) {
-      ownerPhi_[a].assign(n, kFar);
-      otherPhi_[a].assign(n, kFar);
+      ownerPhi_[a].assign(n, kFarDistance);
       owner_[a].assign(n, -1);
     }
     bool shared = false;
     for (size_t b = 0; b < covers_.size(); ++b)
       for (const CoveredFace& f : covers_[b].faces[a]) {
         shared = shared || owner_[a][f.face] >= 0;
-        float& first = ownerPhi_[a][f.face];
-        if (f.phi < first) {
-          otherPhi_[a][f.face] = first;
-          first = f.phi;
+        if (f.phi < ownerPhi_[a][f.face]) {
+          ownerPhi_[a][f.face] = f.phi;
           owner_[a][f.face] = static_cast<int>(b);
-        } else {
-          otherPhi_[a][f.face] = std::min(otherPhi_[a][f.face], f.phi);
         }
       }
-    // Faces another body owns that lie near this one's surface without its covering them.
-    for (const BodyCover& c : covers_)
-      for (const NearFace& f : c.near[a])
-        if (owner_[a][f.face] >= 0) {
-          shared = true;
-          otherPhi_[a][f.face] = std::min(otherPhi_[a][f.face], f.phi);
-        }
-    // The owner keeps the face; its forcing fades within gapFull_ of the other body's surface
-    // (otherPhi_: that body's distance), as next to the box walls (coverBody).
-    if (shared)
-      tbb::parallel_for(size_t(0), covers_.size(), [&](size_t b) {
-        auto& faces = covers_[b].faces[a];
+    tbb::parallel_for(size_t(0), covers_.size(), [&](size_t b) {
+      auto& faces = covers_[b].faces[a];
+      if (fade)
+        for (size_t i = 0; i < faces.size(); ++i)
+          if (other[b][a][i] < kFarDistance)
+            faces[i].weight = static_cast<float>(faces[i].weight * pairGapFactor(faces[i].phi, other[b][a][i]));
+      if (shared)  // the owner keeps the face
         faces.erase(std::remove_if(faces.begin(), faces.end(),
                                    [&](const CoveredFace& f) {
                                      return owner_[a][f.face] != static_cast<int>(b);
                                    }),
                     faces.end());
-        if (gapFull_ > 0)
-          for (CoveredFace& f : faces)
-            if (otherPhi_[a][f.face] < kFar)
-              f.weight = static_cast<float>(f.weight * pairGapFactor(f.phi, otherPhi_[a][f.face]));
-      });
-    for (const BodyCover& c : covers_) {  // reset only what was touched (no O(grid) clear)
+    });
+    for (const BodyCover& c : covers_)  // reset only what was touched (no O(grid) clear)
       for (const CoveredFace& f : c.faces[a]) {
-        ownerPhi_[a][f.face] = kFar;
-        otherPhi_[a][f.face] = kFar;
+        ownerPhi_[a][f.face] = kFarDistance;
         owner_[a][f.face] = -1;
       }
-      for (const NearFace& f : c.near[a]) otherPhi_[a][f.face] = kFar;
-    }
   }
 }
 

@@ -98,18 +98,8 @@ enum class ForcingMode {
   Interpolated,
 };
 
-/// A face near a body's surface that the body does not cover (0 < weight fails), kept only for
-/// the gap fade between bodies: its signed distance from that body's surface.
-struct NearFace {
-  int64_t face = 0;
-  float phi = 0;  ///< m
-};
-
 struct BodyCover {
   std::array<std::vector<CoveredFace>, 3> faces;
-  /// With the gap fade on and several bodies: the faces within gapFull + sqrt(3)/2 h of the
-  /// surface that are not covered (ImmersedBoundary::assignSharedFaces reads them).
-  std::array<std::vector<NearFace>, 3> near;
 };
 
 struct HydroLoad {
@@ -184,8 +174,7 @@ class ImmersedBoundary {
   double solidVolume(int body, int a = 0) const;
 
  private:
-  /// withNear: also the faces near the surface it does not cover (BodyCover::near).
-  BodyCover coverBody(const ImmersedBody& body, bool withNear) const;
+  BodyCover coverBody(const ImmersedBody& body) const;
   /// Distance from x to the nearest no-slip (wall or inlet) face of the box, m (1e300: none).
   double boxWallDistance(const Vec3& x) const;
   /// The forcing's weight factor of a face at distance d from another solid surface (a box wall
@@ -194,8 +183,14 @@ class ImmersedBoundary {
   /// The same factor for a face one body owns at distance phiOwn from its surface and
   /// phiOther from another body's: of half the gap across the face (see the .cc).
   double pairGapFactor(double phiOwn, double phiOther) const;
-  /// Gives each face covered by several bodies to one of them (see the .cc).
-  void assignSharedFaces();
+  /// Gives each face covered by several bodies to one of them, and fades the faces near
+  /// another body (see the .cc).
+  void assignSharedFaces(const std::vector<ImmersedBody>& bodies);
+  /// For each covered face (per body, per component, in cover order): the smallest distance
+  /// from another body's surface, where below gapFull_ + sqrt(3)/2 h and the face lies within
+  /// that reach inside its own body; else +inf. Periodic images are taken into account.
+  std::vector<std::array<std::vector<float>, 3>> otherSurfaceDistances(
+      const std::vector<ImmersedBody>& bodies) const;
 
   /// Target velocity of a covered face and how it moves with the body's velocity: a change
   /// (dU, dOmega) moves it by gain (dU + dOmega x arm)_a (gain 1 and arm r inside the surface;
@@ -238,7 +233,6 @@ class ImmersedBoundary {
   ForcingMode mode_;
   std::vector<BodyCover> covers_;
   std::array<std::vector<float>, 3> ownerPhi_;  ///< per face: smallest phi so far (assignSharedFaces)
-  std::array<std::vector<float>, 3> otherPhi_;  ///< per face: the second smallest (another body's)
   double gapFree_ = 0, gapFull_ = 0;            ///< gapFactor's bounds, m (0: no fade)
   /// The box's no-slip faces as planes x[axis] = position (set with the fade).
   struct WallPlane {
