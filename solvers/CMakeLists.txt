@@ -14,6 +14,7 @@ add_library(hfdib_solvers
   amr/Regrid.cc
   coupling/ImmersedBoundary.cc
   coupling/ImplicitUpdate.cc
+  coupling/SharedFaces.cc
   coupling/StaticWalls.cc
   coupling/CoupledSystem.cc
   RunLoop.cc
