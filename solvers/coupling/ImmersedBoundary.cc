@@ -46,8 +46,7 @@ struct CellCurvature {
   }
 };
 
-/// lambda, weight, phi, normal and arm of the face at x (false: not covered; f->phi is set
-/// either way, unless the whole cell is inside the body, which covers it). deepPhi: the
+/// lambda, weight, phi, normal and arm of the face at x (false: not covered). deepPhi: the
 /// cell-centre distance when the whole cell is inside the body (lambda = 1, no lookup), else
 /// kNotDeep. curvature: the face's cell (see CellCurvature).
 bool classifyFace(const BodyDistance& field, const ImmersedBody& body, const Vec3& x,
@@ -59,7 +58,6 @@ bool classifyFace(const BodyDistance& field, const ImmersedBody& body, const Vec
   if (deepPhi == kNotDeep) {
     Vec3 g;
     phi = field.distanceAndGradient(body.pose.toBody(x), &g);
-    f->phi = static_cast<float>(phi);
     if (phi >= reach) return false;
     const double norm = g.norm();
     if (norm > 0) n = body.pose.rotation * g / norm;

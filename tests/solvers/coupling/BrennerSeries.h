@@ -2,8 +2,11 @@
 // Brenner's (1961, Chem. Eng. Sci. 16:242) exact resistance factors lambda = F / (6 pi mu a v)
 // of a sphere of radius a moving normal to a plane at gap h, as series in cosh(al) = 1 + h / a:
 //   lambda = 4/3 sinh(al) sum_n n(n+1) / ((2n-1)(2n+3)) (bracket_n(al) - 1).
-// The same series as scripts/squeeze_brenner.py (the documented tables).
+// The same series as scripts/squeeze_brenner.py (the documented tables); and the squeeze
+// tests' reading of their tracks.
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace hfdib::test {
 
@@ -38,6 +41,18 @@ inline double brennerFreeSurface(double gapOverA) {
     const double den = 2 * std::sinh((2 * n + 1) * al) - (2 * n + 1) * std::sinh(2 * al);
     return num / den;
   });
+}
+
+/// A squeeze test's track, (h / a, value) in time order: the value where the track crosses
+/// h / a = g, linear between the rows around it (0: not reached).
+inline double valueAtGap(const std::vector<std::pair<double, double>>& track, double g) {
+  for (size_t i = 1; i < track.size(); ++i)
+    if ((track[i - 1].first - g) * (track[i].first - g) <= 0 &&
+        track[i - 1].first != track[i].first) {
+      const double w = (g - track[i - 1].first) / (track[i].first - track[i - 1].first);
+      return track[i - 1].second + w * (track[i].second - track[i - 1].second);
+    }
+  return 0;
 }
 
 }  // namespace hfdib::test

@@ -44,17 +44,6 @@ std::vector<std::pair<double, double>> track(const std::string& dir) {
   return out;
 }
 
-/// The upper sphere's resolved force at h / a = g, linear between the rows around it (0: not
-/// reached).
-double forceAt(const std::vector<std::pair<double, double>>& t, double g) {
-  for (size_t i = 1; i < t.size(); ++i)
-    if ((t[i - 1].first - g) * (t[i].first - g) <= 0 && t[i - 1].first != t[i].first) {
-      const double w = (g - t[i - 1].first) / (t[i].first - t[i - 1].first);
-      return t[i - 1].second + w * (t[i].second - t[i - 1].second);
-    }
-  return 0;
-}
-
 void runPair(const char* name, double shift) {
   ParameterSet p = makeParameterSet();
   const std::string source = std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/squeeze_pair.toml";
@@ -73,6 +62,7 @@ void runPair(const char* name, double shift) {
   dem::LubricationOptions lub;
   lub.viscosity = kMu;
   lub.cutoff = p.getReal("coupling.lubrication_cutoff") * kCell;
+  lub.minGap = p.getReal("coupling.lubrication_min_gap");
   RunOptions options;
   options.caseSource = source;
   options.outputDir = test::validationDir(name);
@@ -81,7 +71,7 @@ void runPair(const char* name, double shift) {
   const auto t = track(options.outputDir);
   const double stokes = 6 * std::numbers::pi * kMu * kA * kSpeed;
   for (const double g : {0.15, 0.1, 0.05, 0.03, 0.02}) {
-    const double resolved = forceAt(t, g) / stokes;
+    const double resolved = test::valueAtGap(t, g) / stokes;
     const double subGrid = dem::lubricationForce(lub, 2 * g * kA, 0.5 * kA, 2 * kSpeed) / stokes;
     const double exact = test::brennerFreeSurface(g), ratio = (resolved + subGrid) / exact;
     fmt::print("{}: h/a = {:.2f} (gap {:.2f} cells): resolved {:.3f} + sub-grid {:.3f}, exact "

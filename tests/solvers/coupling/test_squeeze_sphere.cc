@@ -37,17 +37,6 @@ std::vector<std::pair<double, double>> track(const std::string& dir) {
   return out;
 }
 
-/// lambda at gap g, the speed interpolated linearly between the rows around it (0: not reached).
-double measuredLambda(const std::vector<std::pair<double, double>>& t, double g) {
-  for (size_t i = 1; i < t.size(); ++i)
-    if ((t[i - 1].first - g) * (t[i].first - g) <= 0 && t[i - 1].first != t[i].first) {
-      const double w = (g - t[i - 1].first) / (t[i].first - t[i - 1].first);
-      const double v = t[i - 1].second + w * (t[i].second - t[i - 1].second);
-      return kNetForce / (6 * std::numbers::pi * kMu * kA * v);
-    }
-  return 0;
-}
-
 TEST(SqueezeSphere, DragAgainstBrennerDownToContact) {
   ParameterSet p = makeParameterSet();
   const std::string source = std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/squeeze_sphere.toml";
@@ -66,7 +55,8 @@ TEST(SqueezeSphere, DragAgainstBrennerDownToContact) {
   runCoupledCase(p, options);
   const auto t = track(options.outputDir);
   for (const double g : {1.0, 0.5, 0.15, 0.1, 0.05, 0.03, 0.02}) {
-    const double lm = measuredLambda(t, g), lb = test::brennerWall(g);
+    const double v = test::valueAtGap(t, g), lb = test::brennerWall(g);
+    const double lm = v > 0 ? kNetForce / (6 * std::numbers::pi * kMu * kA * v) : 0;
     fmt::print("h/a = {:.2f} ({:.2f} cells): lambda {:.4f}, Brenner {:.4f}, ratio {:.4f}\n", g,
                g * 4, lm, lb, lm / lb);
     // 5 % at gaps of 4 and 2 cells, the resolved flow alone: the box (periodic sides 4 D, a lid
