@@ -79,6 +79,19 @@ void declareCoupledParameters(ParameterSet& p) {
   p.declareReal("coupling.lubrication_min_gap", 0.005, 1e-4, 0.1, "-",
                 "Coupled runs with coupling.lubrication: the gap below which the force saturates "
                 "(roughness), as a fraction of the effective radius R*.");
+  p.declareBool("coupling.lubrication_tangential", false,
+                "Coupled runs with coupling.lubrication and coupling.body_update = \"implicit\": "
+                "also the tangential and rotational lubrication of the gap, the log(h_c / h) "
+                "terms of the two-sphere resistance (Jeffrey & Onishi 1984; at a wall Goldman, "
+                "Cox & Brenner 1967), below the same cut-off (solvers/dem/GapResistance.h). For "
+                "non-spherical bodies the bounding radii stand in for the local ones.");
+  p.declareReal("coupling.lubrication_tangential_cutoff", 0.5, 0.05, 4.0, "cells",
+                "Coupled runs with coupling.lubrication_tangential: the cut-off gap of the "
+                "tangential terms in fluid cells. The resolved flow, with the forcing's fade, "
+                "carries the tangential resistance closer to contact than the squeeze. 0.5 is "
+                "fitted on a sphere sliding along a wall at 8 cells/D (0.44-0.51 cells from gaps "
+                "of 0.4-0.1 cells; then within 3 % of Goldman, Cox & Brenner; "
+                "docs/VALIDATION.md).");
 }
 
 namespace {
@@ -206,7 +219,14 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
   if (p.getBool("coupling.lubrication"))
     lubrication = {r.fc.density * r.fc.viscosity,
                    p.getReal("coupling.lubrication_cutoff") * r.fc.voxelSize,
-                   p.getReal("coupling.lubrication_min_gap")};
+                   p.getReal("coupling.lubrication_min_gap"),
+                   p.getBool("coupling.lubrication_tangential"),
+                   p.getReal("coupling.lubrication_tangential_cutoff") * r.fc.voxelSize};
+  if (lubrication.tangential && !implicit)
+    throw InputError(fmt::format("{}coupling.lubrication_tangential = true needs "
+                                 "coupling.body_update = \"implicit\" (the DEM's explicit "
+                                 "sub-steps apply the normal squeeze only)",
+                                 at(p, "coupling.lubrication_tangential")));
   if (!implicit) r.dem->system().setLubrication(lubrication);
   if (hooks.placeBodies) hooks.placeBodies(*r.dem);
   checkGeometry(p, r);

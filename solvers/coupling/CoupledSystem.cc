@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
 
 #include "engine/Errors.h"
+#include "solvers/dem/GapResistance.h"
 
 namespace hfdib::coupling {
 
@@ -64,19 +66,49 @@ void CoupledSystem::setLubrication(const dem::LubricationOptions& options) {
   lubrication_ = options;
 }
 
+Vec3 CoupledSystem::wallVelocity(int wall) const {
+  // A plane wall on a face of the box moves with that face's no-slip velocity (the
+  // rheometer's plates); any other wall is at rest.
+  const dem::Wall& w = dem_.walls()[wall];
+  if (w.kind != dem::Wall::Kind::Plane) return Vec3::Zero();
+  const FluidCase& fc = fluid_.fluidCase();
+  for (int axis = 0; axis < 3; ++axis) {
+    if (std::abs(std::abs(w.normal[axis]) - 1) > 1e-9) continue;
+    const bool low = w.normal[axis] > 0;  // the normal points into the domain
+    const double face = low ? 0.0 : fc.cells[axis] * fc.voxelSize;
+    const BoundaryFace& bf = fc.faces[2 * axis + (low ? 0 : 1)];
+    if (bf.type == BoundaryType::Wall && std::abs(w.point[axis] - face) < 1e-6 * fc.voxelSize)
+      return Vec3(bf.velocity[0], bf.velocity[1], bf.velocity[2]);
+  }
+  return Vec3::Zero();
+}
+
 void CoupledSystem::linkBodies() {
   const std::vector<dem::LubricationLink> found = dem_.lubricationLinks(lubrication_);
   std::vector<ImmersedBoundary::Link> links;
   links.reserve(found.size());
   const auto& bodies = dem_.bodies();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto radius = [&](int b) { return dem_.shapes()[bodies[b].shape].boundingRadius; };
   for (const dem::LubricationLink& f : found) {
     ImmersedBoundary::Link l;
     l.a = f.a;
-    l.b = f.b;  // -1: a wall (at rest along its normal: the rheometer's plates slide)
-    l.normal = f.normal;
-    l.damping = f.damping;
+    l.b = f.b;  // -1: a wall
     l.armA = f.point - bodies[f.a].state.position;
     if (f.b >= 0) l.armB = f.point - (bodies[f.b].state.position + f.shift);
+    else l.wallVelocity = wallVelocity(f.wall);
+    // The normal squeeze, F_b = -c n n^T (U_b - U_a), through the centres.
+    const Eigen::Matrix3d p = f.damping * f.normal * f.normal.transpose();
+    l.resistance.block<3, 3>(0, 0) = p;
+    l.resistance.block<3, 3>(0, 6) = -p;
+    if (f.b >= 0) {
+      l.resistance.block<3, 3>(6, 0) = -p;
+      l.resistance.block<3, 3>(6, 6) = p;
+    }
+    if (lubrication_.tangential)
+      l.resistance += dem::tangentialResistance(
+          lubrication_.viscosity, radius(f.a), f.b >= 0 ? radius(f.b) : inf, f.normal,
+          dem::tangentialLogFactor(lubrication_, f.gap, f.effectiveRadius));
     links.push_back(l);
   }
   linkCount_ = links.size();

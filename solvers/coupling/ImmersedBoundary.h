@@ -141,18 +141,19 @@ class ImmersedBoundary {
   /// then the bodies are forced in parallel: the result does not depend on their order.
   void applyForcing(FaceField& u, double dt, const std::vector<ImmersedBody>& bodies);
 
-  /// A sub-grid lubrication link (solvers/dem/Lubrication.h) between body a and body b (-1: a
-  /// wall at rest): unit normal from a to b, damping c = dF/dv_n (N s/m), and the arms from each
-  /// centre to the point of the force. Its force on b is -c n n^T (U_b - U_a), none on the
-  /// rotation (as between spheres). With the implicit update the links' forces at the
-  /// end-of-step velocities are solved together with the bodies' equations (backward Euler:
-  /// stable for any c dt / m) and added to the loads; a body without dynamics keeps its given
-  /// velocity. Set before each step; ignored without dynamics.
+  /// A sub-grid lubrication link (solvers/dem/Lubrication.h, GapResistance.h) between body a
+  /// and body b (-1: a wall moving at wallVelocity): its resistance R, the load on the pair
+  /// (F_a, T_a, F_b, T_b) = -R (U_a, Omega_a, U_b, Omega_b) (torques about the centres; for a
+  /// wall the b rows are zero and U_b is wallVelocity), and the arms from each centre to the
+  /// gap (for the stresslet). With the implicit update the links' loads at the end-of-step
+  /// velocities are solved together with the bodies' equations (backward Euler: stable for
+  /// any R dt / m) and added to the loads; a body without dynamics keeps its given velocity.
+  /// Set before each step; ignored without dynamics.
   struct Link {
     int a = 0, b = -1;
-    Vec3 normal = Vec3::UnitZ();
     Vec3 armA = Vec3::Zero(), armB = Vec3::Zero();
-    double damping = 0;
+    Vec3 wallVelocity = Vec3::Zero();
+    Eigen::Matrix<double, 12, 12> resistance = Eigen::Matrix<double, 12, 12>::Zero();
   };
   void setLinks(std::vector<Link> links) { links_ = std::move(links); }
 
@@ -210,6 +211,11 @@ class ImmersedBoundary {
   /// Forcing towards the velocity the body has at the end of the step, instead of the one it
   /// had at the start, removes the explicit update's one-step lag between fluid and body.
   using Vec6 = Eigen::Matrix<double, 6, 1>;
+  using Vec12 = Eigen::Matrix<double, 12, 1>;
+  /// (U_a, Omega_a, U_b, Omega_b) of a link: start-of-step, plus `change` (the implicit update's
+  /// dV) where given; a wall's are (wallVelocity, 0).
+  static Vec12 linkVelocities(const Link& l, const std::vector<ImmersedBody>& bodies,
+                              const std::vector<Vec6>* change);
   struct BodyEquation {
     Eigen::Matrix<double, 6, 6> system = Eigen::Matrix<double, 6, 6>::Zero();
     Vec6 rhs = Vec6::Zero();
@@ -218,12 +224,12 @@ class ImmersedBoundary {
                             const std::array<std::vector<Target>, 3>& target,
                             bool haveSource) const;
   /// dV of every body (zero without dynamics): each equation alone, or, with links, all of them
-  /// in one sparse solve with the links' damping at the end-of-step velocities.
+  /// in one sparse solve with the links' resistance at the end-of-step velocities.
   std::vector<Vec6> solveBodies(const std::vector<BodyEquation>& equations,
                                 const std::vector<ImmersedBody>& bodies, double dt) const;
   /// Moves the targets with the body: value += gain (dU + dOmega x arm)_a.
   static void shiftTargets(std::array<std::vector<Target>, 3>& target, const Vec6& dv);
-  /// Adds the links' forces at the end-of-step velocities to loads_ (force and first moment).
+  /// Adds the links' loads at the end-of-step velocities to loads_ (force, torque, first moment).
   void addLinkLoads(const std::vector<ImmersedBody>& bodies);
   /// Component a of u at a world point, trilinear over the a-faces (missing faces dropped).
   double sample(const FaceField& u, int a, const Vec3& x) const;

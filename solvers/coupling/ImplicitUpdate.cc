@@ -105,10 +105,10 @@ std::vector<ImmersedBoundary::Vec6> ImmersedBoundary::solveBodies(
       dv[b] = equations[b].system.partialPivLu().solve(equations[b].rhs);
   });
   if (joined == 0) return dv;
-  // Link (a, b) adds dt F to both equations with F_b = -c P (U_b + dU_b - U_a - dU_a) = -F_a,
-  // P = n n^T: dt c P on the diagonal blocks of the translations, -dt c P off them, and
-  // dt c P (U_other - U_self) on the right. A body without dynamics (or a wall, velocity 0)
-  // keeps its velocity: only its partner's equation changes.
+  // Link (a, b) adds dt (F, T) = -dt R (V_a + dV_a, V_b + dV_b) to the two equations: dt R's
+  // blocks on the system's diagonal and off it, -dt R V at the start-of-step velocities on the
+  // right. A body without dynamics (or a wall) keeps its velocity: only its partner's
+  // equation changes.
   std::vector<Eigen::Triplet<double>> entries;
   Eigen::VectorXd rhs(6 * joined);
   for (size_t b = 0; b < n; ++b) {
@@ -118,22 +118,21 @@ std::vector<ImmersedBoundary::Vec6> ImmersedBoundary::solveBodies(
       for (int j = 0; j < 6; ++j)
         entries.emplace_back(index[b] + i, index[b] + j, equations[b].system(i, j));
   }
-  auto velocity = [&](int b) { return b >= 0 ? bodies[b].velocity : Vec3::Zero(); };
   for (const Link& l : links_) {
-    const Eigen::Matrix3d p = dt * l.damping * l.normal * l.normal.transpose();
-    const Vec3 relative = p * (velocity(l.b) - velocity(l.a));  // dt c P (U_b - U_a)
-    const int ia = l.a >= 0 ? index[l.a] : -1, ib = l.b >= 0 ? index[l.b] : -1;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        if (ia >= 0) entries.emplace_back(ia + i, ia + j, p(i, j));
-        if (ib >= 0) entries.emplace_back(ib + i, ib + j, p(i, j));
+    const Eigen::Matrix<double, 12, 12> r = dt * l.resistance;
+    const Vec12 load = -r * linkVelocities(l, bodies, nullptr);
+    const int ia = dynamic(l.a) ? index[l.a] : -1, ib = dynamic(l.b) ? index[l.b] : -1;
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) {
+        if (ia >= 0) entries.emplace_back(ia + i, ia + j, r(i, j));
+        if (ib >= 0) entries.emplace_back(ib + i, ib + j, r(6 + i, 6 + j));
         if (ia >= 0 && ib >= 0) {
-          entries.emplace_back(ia + i, ib + j, -p(i, j));
-          entries.emplace_back(ib + i, ia + j, -p(i, j));
+          entries.emplace_back(ia + i, ib + j, r(i, 6 + j));
+          entries.emplace_back(ib + i, ia + j, r(6 + i, j));
         }
       }
-    if (ia >= 0) rhs.segment<3>(ia) += relative;
-    if (ib >= 0) rhs.segment<3>(ib) -= relative;
+    if (ia >= 0) rhs.segment<6>(ia) += load.head<6>();
+    if (ib >= 0) rhs.segment<6>(ib) += load.tail<6>();
   }
   Eigen::SparseMatrix<double> system(6 * joined, 6 * joined);
   system.setFromTriplets(entries.begin(), entries.end());  // sums duplicates, in order
@@ -163,19 +162,35 @@ void ImmersedBoundary::shiftTargets(std::array<std::vector<Target>, 3>& target, 
                       });
 }
 
-void ImmersedBoundary::addLinkLoads(const std::vector<ImmersedBody>& bodies) {
-  auto velocity = [&](int b) {
-    return b >= 0 ? Vec3(bodies[b].velocity + velocityChange_[b].head<3>()) : Vec3::Zero();
-  };
-  for (const Link& l : links_) {
-    const Vec3 onB = -l.damping * l.normal * l.normal.dot(velocity(l.b) - velocity(l.a));
-    if (l.a >= 0) {
-      loads_[l.a].force -= onB;
-      loads_[l.a].moment -= l.armA * onB.transpose();
+ImmersedBoundary::Vec12 ImmersedBoundary::linkVelocities(const Link& l,
+                                                         const std::vector<ImmersedBody>& bodies,
+                                                         const std::vector<Vec6>* change) {
+  auto of = [&](int b) {
+    Vec6 v;
+    if (b < 0) {
+      v << l.wallVelocity, Vec3::Zero();
+      return v;
     }
+    v << bodies[b].velocity, bodies[b].angularVelocity;
+    if (change) v += (*change)[b];
+    return v;
+  };
+  Vec12 v;
+  v << of(l.a), of(l.b);
+  return v;
+}
+
+void ImmersedBoundary::addLinkLoads(const std::vector<ImmersedBody>& bodies) {
+  for (const Link& l : links_) {
+    const Vec12 load = -l.resistance * linkVelocities(l, bodies, &velocityChange_);
+    const Vec3 fa = load.segment<3>(0), fb = load.segment<3>(6);
+    loads_[l.a].force += fa;
+    loads_[l.a].torque += load.segment<3>(3);
+    loads_[l.a].moment += l.armA * fa.transpose();
     if (l.b >= 0) {
-      loads_[l.b].force += onB;
-      loads_[l.b].moment += l.armB * onB.transpose();
+      loads_[l.b].force += fb;
+      loads_[l.b].torque += load.segment<3>(9);
+      loads_[l.b].moment += l.armB * fb.transpose();
     }
   }
 }

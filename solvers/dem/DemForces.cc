@@ -283,7 +283,9 @@ std::vector<LubricationLink> DemSystem::lubricationLinks(const LubricationOption
     const WorkItem& item = items[k];
     for (const ContactRegion& r : itemRegions(item, npo).regions) {
       const double c = lubricationDampingAt(options, -r.overlap, r.effectiveRadius);
-      if (c > 0) found[k].push_back({item.a, item.b, item.wall, item.shift, r.normal, r.point, c});
+      if (c > 0)
+        found[k].push_back({item.a, item.b, item.wall, item.shift, r.normal, r.point, c,
+                            -r.overlap, r.effectiveRadius});
     }
   });
   std::vector<LubricationLink> links;  // in item order: independent of the thread count

@@ -68,7 +68,9 @@ struct LubricationLink {
   Vec3 shift = Vec3::Zero();  ///< b's periodic image at x_b + shift
   Vec3 normal = Vec3::UnitZ();
   Vec3 point = Vec3::Zero();
-  double damping = 0;
+  double damping = 0;          ///< of the normal squeeze, dF/dv_n, N s/m
+  double gap = 0;              ///< m (negative: in contact)
+  double effectiveRadius = 0;  ///< R* of the region, m
 };
 
 struct StepStatistics {
@@ -91,6 +93,7 @@ class DemSystem {
   int addBody(int shape, int material, const Vec3& position, const Quat& orientation,
               BodyKind kind = BodyKind::Free);
   void addWall(const Wall& wall);
+  const std::vector<Wall>& walls() const { return walls_; }
   /// Switches colloidal forces on (ColloidModel.h, docs/COLLOIDS.md); set the materials' Hamaker
   /// constants and zeta potentials on the returned model. Without this call there are none.
   ColloidModel& enableColloids(const ColloidOptions& options);

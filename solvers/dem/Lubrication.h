@@ -13,7 +13,7 @@
 // saturated below h_min (roughness; in contact h < 0 the force stays at its h_min value), zero
 // beyond h_c. Dissipative: the force opposes the normal relative velocity, both ways. It acts
 // along the region's normal without a torque (exact for spheres; the squeeze torque of a
-// non-spherical pair and the tangential (log 1/h) lubrication terms are neglected).
+// non-spherical pair is neglected). The tangential (log 1/h) terms are in GapResistance.h.
 #include <algorithm>
 #include <numbers>
 
@@ -23,6 +23,12 @@ struct LubricationOptions {
   double viscosity = 0;  ///< dynamic, Pa s; 0: off
   double cutoff = 0;     ///< h_c, m (about one fluid cell)
   double minGap = 0.005; ///< h_min as a fraction of R*
+  /// Also the tangential and rotational log terms (GapResistance.h); only the coupling's
+  /// implicit update applies them.
+  bool tangential = false;
+  /// Their cut-off h_t, m (0: the normal cut-off). The resolved flow carries the tangential
+  /// resistance closer to contact than the squeeze (docs/VALIDATION.md, sliding sphere).
+  double tangentialCutoff = 0;
   bool enabled() const { return viscosity > 0 && cutoff > 0; }
 };
 

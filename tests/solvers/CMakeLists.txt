@@ -18,6 +18,8 @@ hfdib_add_test(NAME dem_contact_lens LABEL validation TIMEOUT 120
   SOURCES dem/test_dem_contact_lens.cc LIBS hfdib_dem)
 hfdib_add_test(NAME dem_lubrication LABEL validation TIMEOUT 120
   SOURCES dem/test_dem_lubrication.cc LIBS hfdib_dem)
+hfdib_add_test(NAME dem_gap_resistance LABEL unit SOURCES dem/test_dem_gap_resistance.cc
+  LIBS hfdib_dem)
 hfdib_add_test(NAME dem_walls LABEL validation TIMEOUT 120 SOURCES dem/test_dem_walls.cc
   LIBS hfdib_dem)
 # Colloidal forces (issue 7, docs/COLLOIDS.md).
@@ -46,6 +48,9 @@ target_compile_definitions(coupling_squeeze_sphere PRIVATE HFDIB_SOURCE_DIR="${P
 hfdib_add_test(NAME coupling_squeeze_pair LABEL validation TIMEOUT 600
   SOURCES coupling/test_squeeze_pair.cc LIBS hfdib_solvers)
 target_compile_definitions(coupling_squeeze_pair PRIVATE HFDIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hfdib_add_test(NAME coupling_slide_sphere LABEL validation TIMEOUT 600
+  SOURCES coupling/test_slide_sphere.cc LIBS hfdib_solvers)
+target_compile_definitions(coupling_slide_sphere PRIVATE HFDIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hfdib_add_test(NAME coupling_couette_sphere LABEL validation TIMEOUT 900
   FILTER "CouetteSphere.*:-CouetteSphere.MigratesToTheCentrePlane"
   TESTNAME coupling_couette_sphere SOURCES coupling/test_couette_sphere.cc
