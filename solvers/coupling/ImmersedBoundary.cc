@@ -52,7 +52,7 @@ struct CellCurvature {
 bool classifyFace(const BodyDistance& field, const ImmersedBody& body, const Vec3& x,
                   double deepPhi, double h, CellCurvature& curvature, ForcingMode mode,
                   CoveredFace* f) {
-  const double reach = 0.5 * std::sqrt(3.0) * h;
+  const double reach = cellReach(h);
   double phi = deepPhi, lambda = 1;
   Vec3 n = Vec3::UnitX();  // used for faces outside the surface only
   if (deepPhi == kNotDeep) {
@@ -117,7 +117,7 @@ ImmersedBoundary::ImmersedBoundary(const MacGrid& mac, double fluidDensity, Forc
 BodyCover ImmersedBoundary::coverBody(const ImmersedBody& body) const {
   const BlockTopology& topo = mac_.topology();
   const double h = topo.voxelSize();
-  const double reach = 0.5 * std::sqrt(3.0) * h;  // centre-to-corner distance of a cell
+  const double reach = cellReach(h);
   if (body.levelSet.halfWidth() < reach)
     throw InputError(fmt::format(
         "immersed body: the level-set narrow band ({:.3g} m) is narrower than the fluid cell "

@@ -29,6 +29,7 @@
 // differences of successive steps; they make density ratios near 1 stable. Gravity is not put in
 // the fluid: the pressure is the dynamic one and buoyancy is added to the body (CoupledCase).
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -39,6 +40,10 @@
 #include "solvers/fluid/MacGrid.h"
 
 namespace hfdib::coupling {
+
+/// A cell's reach: its centre-to-corner distance sqrt(3)/2 h, the farthest a face's control
+/// volume extends from the face centre. Faces farther than this outside a surface are uncut.
+inline double cellReach(double h) { return 0.5 * std::sqrt(3.0) * h; }
 
 /// Level-set resolution of a body coupled to the fluid, given the fluid cells across its smallest
 /// dimension: voxel h/2 and a band of 4 voxels (2 h), wider than the cell half-diagonal

@@ -65,7 +65,7 @@ double ImmersedBoundary::pairGapFactor(double phiOwn, double phiOther) const {
   // a cell from it, inside the bodies, and two spheres 0.4 cells apart met 3.7x the exact
   // resistance (docs/VALIDATION.md, two spheres squeezed together). The body's interior beyond
   // a cell's reach keeps its full weight.
-  const double reach = 0.5 * std::sqrt(3.0) * mac_.voxelSize();
+  const double reach = cellReach(mac_.voxelSize());
   return phiOwn <= -reach ? 1.0 : gapFactor(0.5 * (phiOwn + phiOther));
 }
 
@@ -88,7 +88,7 @@ double surfaceRadius(const ImmersedBody& body) {
 std::vector<std::array<std::vector<float>, 3>> ImmersedBoundary::otherSurfaceDistances(
     const std::vector<ImmersedBody>& bodies) const {
   const BlockTopology& topo = mac_.topology();
-  const double h = topo.voxelSize(), reach = 0.5 * std::sqrt(3.0) * h;
+  const double h = topo.voxelSize(), reach = cellReach(h);
   const double band = reach + gapFull_;
   const size_t n = bodies.size();
   std::vector<double> radius(n);
