@@ -94,6 +94,7 @@ void CoupledSystem::linkBodies() {
     ImmersedBoundary::Link l;
     l.a = f.a;
     l.b = f.b;  // -1: a wall
+    l.wall = f.wall;
     l.armA = f.point - bodies[f.a].state.position;
     if (f.b >= 0) l.armB = f.point - (bodies[f.b].state.position + f.shift);
     else l.wallVelocity = wallVelocity(f.wall);

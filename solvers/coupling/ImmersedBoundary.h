@@ -155,7 +155,7 @@ class ImmersedBoundary {
   /// any R dt / m) and added to the loads; a body without dynamics keeps its given velocity.
   /// Set before each step; ignored without dynamics.
   struct Link {
-    int a = 0, b = -1;
+    int a = 0, b = -1, wall = -1;  ///< wall: the DEM wall's index when b = -1
     Vec3 armA = Vec3::Zero(), armB = Vec3::Zero();
     Vec3 wallVelocity = Vec3::Zero();
     Eigen::Matrix<double, 12, 12> resistance = Eigen::Matrix<double, 12, 12>::Zero();
@@ -176,6 +176,10 @@ class ImmersedBoundary {
 
   const std::vector<BodyCover>& covers() const { return covers_; }
   const std::vector<HydroLoad>& loads() const { return loads_; }
+  /// The links' force on each DEM wall over the last step (indexed by Link::wall; N): the load
+  /// a wall takes from the bodies through the sub-grid lubrication, besides the fluid's shear
+  /// on it (the rheometer's plates).
+  const std::vector<Vec3>& linkWallForces() const { return linkWallForces_; }
   /// sum lambda h^3 over the faces of component a: the body's volume as the grid sees it, m^3.
   double solidVolume(int body, int a = 0) const;
 
@@ -253,6 +257,7 @@ class ImmersedBoundary {
   std::vector<WallPlane> wallPlanes_;
   std::array<std::vector<int>, 3> owner_;       ///< per face: its body, or -1
   std::vector<HydroLoad> loads_;
+  std::vector<Vec3> linkWallForces_;
   std::vector<std::array<double, 6>> insideMomentum_;  // previous step: linear, angular
   /// Carried-over forcing of each body: face, density w f (m/s^2), arm r; per component.
   struct SourceFace {

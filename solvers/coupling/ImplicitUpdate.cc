@@ -181,6 +181,7 @@ ImmersedBoundary::Vec12 ImmersedBoundary::linkVelocities(const Link& l,
 }
 
 void ImmersedBoundary::addLinkLoads(const std::vector<ImmersedBody>& bodies) {
+  std::fill(linkWallForces_.begin(), linkWallForces_.end(), Vec3::Zero());
   for (const Link& l : links_) {
     const Vec12 load = -l.resistance * linkVelocities(l, bodies, &velocityChange_);
     const Vec3 fa = load.segment<3>(0), fb = load.segment<3>(6);
@@ -191,6 +192,10 @@ void ImmersedBoundary::addLinkLoads(const std::vector<ImmersedBody>& bodies) {
       loads_[l.b].force += fb;
       loads_[l.b].torque += load.segment<3>(9);
       loads_[l.b].moment += l.armB * fb.transpose();
+    } else if (l.wall >= 0) {
+      if (linkWallForces_.size() <= static_cast<size_t>(l.wall))
+        linkWallForces_.resize(l.wall + 1, Vec3::Zero());
+      linkWallForces_[l.wall] -= fa;  // the gap pushes the wall back
     }
   }
 }

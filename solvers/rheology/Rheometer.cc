@@ -265,6 +265,8 @@ class Recorder {
     }
     bodies_ = dem.bodies().size();
     dem_ = &dem;
+    for (size_t w = 0; w < dem.walls().size(); ++w)
+      (dem.walls()[w].normal.z() > 0 ? bottomWall_ : topWall_) = static_cast<int>(w);
     if (!dem.shapes().empty() && bodies_ > 0) facts_ = shapeFacts(dem.shapes()[dem.bodies()[0].shape]);
     h_ = fluid.topology().voxelSize();
   }
@@ -272,7 +274,16 @@ class Recorder {
   void seeded(const SeedingResult& r) { seeding_ = r; }
 
   void step(const FluidSolver& fluid, const coupling::CoupledSystem& coupled) {
-    const double tb = fluid.wallShearStress(4)[0], tt = fluid.wallShearStress(5)[0];
+    // The plates' shear: the fluid's, plus what the tangential sub-grid lubrication hands
+    // them from the bodies directly (0 with the normal squeeze alone).
+    const std::vector<Vec3>& links = coupled.immersedBoundary().linkWallForces();
+    auto linkShear = [&](int w) {
+      return w >= 0 && static_cast<size_t>(w) < links.size()
+                 ? links[w].x() / (setup_.lengthX * setup_.lengthY)
+                 : 0.0;
+    };
+    const double tb = fluid.wallShearStress(4)[0] + linkShear(bottomWall_);
+    const double tt = fluid.wallShearStress(5)[0] + linkShear(topWall_);
     time_.push_back(fluid.time());
     tauBottom_.push_back(tb);
     tauTop_.push_back(tt);
@@ -341,6 +352,7 @@ class Recorder {
   double strain(size_t i) const { return i < time_.size() ? time_[i] * setup_.shearRate : 0.0; }
 
   std::vector<double> time_, tauBottom_, tauTop_, wall_, stresslet_;
+  int bottomWall_ = -1, topWall_ = -1;  // the plates' DEM walls
 };
 
 }  // namespace
