@@ -322,6 +322,8 @@ class Recorder {
                            ? nlohmann::json{{"cutoff_cells", lub.cutoff / h_},
                                             {"min_gap_over_radius", lub.minGap}}
                            : nlohmann::json(false);
+    if (lub.enabled() && lub.tangential)
+      j["lubrication"]["tangential_cutoff_cells"] = lub.tangentialCutoff / h_;
     if (setup_.compress)
       j["seeding"] = {{"method", "compress"},
                       {"height_ratio", seeding_.heightRatio},
