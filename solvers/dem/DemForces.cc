@@ -212,6 +212,7 @@ void DemSystem::sumResults(const std::vector<WorkItem>& items,
   std::fill(force_.begin(), force_.end(), Vec3::Zero());
   std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
   std::fill(contactMoment_.begin(), contactMoment_.end(), Mat3::Zero());
+  wallForce_.assign(walls_.size(), Vec3::Zero());
   impl_->history.clear();
   elastic_ = 0;
   for (std::size_t k = 0; k < items.size(); ++k) {
@@ -230,6 +231,8 @@ void DemSystem::sumResults(const std::vector<WorkItem>& items,
         force_[item.b] += all;
         torque_[item.b] += (r.point - xb).cross(r.forceOnB) + r.torqueOnB;
         contactMoment_[item.b] += (r.point - xb) * all.transpose();
+      } else if (item.wall >= 0) {
+        wallForce_[item.wall] += all;
       }
       if (r.lubricationOnB != Vec3::Zero()) ++stats_.lubricated;
       if (r.overlap > 0) {

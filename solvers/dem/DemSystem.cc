@@ -189,7 +189,12 @@ int DemSystem::advance(double dtOuter, const std::vector<Vec3>* f, const std::ve
   int steps = std::max(1, static_cast<int>(std::ceil(dtOuter / stableTimeStep() - 1e-9)));
   // Nothing for the contact time scale to resolve: one step (exact for the held forces).
   if (steps > 1 && contactFree(dtOuter)) steps = 1;
-  for (int s = 0; s < steps; ++s) step(dtOuter / steps);
+  meanWallForce_.assign(walls_.size(), Vec3::Zero());
+  for (int s = 0; s < steps; ++s) {
+    step(dtOuter / steps);
+    for (size_t w = 0; w < wallForce_.size() && w < walls_.size(); ++w)
+      meanWallForce_[w] += wallForce_[w] / steps;
+  }
   return steps;
 }
 

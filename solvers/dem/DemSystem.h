@@ -139,6 +139,9 @@ class DemSystem {
   /// sum (x_c - X) F_c^T (N m; colloidal forces not included): the contact part of the body's
   /// stresslet (its symmetric part), for the suspension stress of the rheometer.
   const std::vector<Mat3>& contactMoments() const { return contactMoment_; }
+  /// Force of the contacts (and of the DEM's own lubrication) on each wall, averaged over the
+  /// sub-steps of the last advance() (N; the rheometer's plates take it with the fluid's shear).
+  const std::vector<Vec3>& meanWallForces() const { return meanWallForce_; }
 
   double kineticEnergy() const;
   /// -sum m g . x over free bodies.
@@ -176,6 +179,7 @@ class DemSystem {
   std::vector<Wall> walls_;
   std::vector<Vec3> force_, torque_, extForce_, extTorque_;
   std::vector<Mat3> contactMoment_;
+  std::vector<Vec3> wallForce_, meanWallForce_;  // on each wall: last sub-step, advance() mean
   StepStatistics stats_;
   double time_ = 0, elastic_ = 0;
   bool finalized_ = false;

@@ -274,16 +274,20 @@ class Recorder {
   void seeded(const SeedingResult& r) { seeding_ = r; }
 
   void step(const FluidSolver& fluid, const coupling::CoupledSystem& coupled) {
-    // The plates' shear: the fluid's, plus what the tangential sub-grid lubrication hands
-    // them from the bodies directly (0 with the normal squeeze alone).
+    // The plates' shear: the fluid's, plus what the bodies hand them directly: through the
+    // tangential sub-grid lubrication (the coupling's links) and through contact friction
+    // (the DEM, over the step's sub-steps). Both are 0 for frictionless bodies under the
+    // normal squeeze alone.
     const std::vector<Vec3>& links = coupled.immersedBoundary().linkWallForces();
-    auto linkShear = [&](int w) {
-      return w >= 0 && static_cast<size_t>(w) < links.size()
-                 ? links[w].x() / (setup_.lengthX * setup_.lengthY)
-                 : 0.0;
+    const std::vector<Vec3>& contacts = dem_->meanWallForces();
+    auto bodyShear = [&](int w) {
+      double fx = 0;
+      if (w >= 0 && static_cast<size_t>(w) < links.size()) fx += links[w].x();
+      if (w >= 0 && static_cast<size_t>(w) < contacts.size()) fx += contacts[w].x();
+      return fx / (setup_.lengthX * setup_.lengthY);
     };
-    const double tb = fluid.wallShearStress(4)[0] + linkShear(bottomWall_);
-    const double tt = fluid.wallShearStress(5)[0] + linkShear(topWall_);
+    const double tb = fluid.wallShearStress(4)[0] + bodyShear(bottomWall_);
+    const double tt = fluid.wallShearStress(5)[0] + bodyShear(topWall_);
     time_.push_back(fluid.time());
     tauBottom_.push_back(tb);
     tauTop_.push_back(tt);
