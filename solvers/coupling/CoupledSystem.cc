@@ -20,6 +20,7 @@ CoupledSystem::CoupledSystem(FluidSolver& fluid, dem::DemSystem& dem, double flu
       ib_(fluid.mac(), fluidDensity) {
   fluid_.setSource([this](FaceField& rhs, double dt) { ib_.addSource(rhs, dt); });
   fluid_.setForcing([this](FaceField& u, double dt) { ib_.applyForcing(u, dt, bodies_); });
+  slideWallsWithTheBox();
   if (fluid_.fluidCase().solid) {
     syncBodies();
     walls_ = std::make_unique<StaticWalls>(fluid_, bodies_);
@@ -66,21 +67,24 @@ void CoupledSystem::setLubrication(const dem::LubricationOptions& options) {
   lubrication_ = options;
 }
 
-Vec3 CoupledSystem::wallVelocity(int wall) const {
-  // A plane wall on a face of the box moves with that face's no-slip velocity (the
-  // rheometer's plates); any other wall is at rest.
-  const dem::Wall& w = dem_.walls()[wall];
-  if (w.kind != dem::Wall::Kind::Plane) return Vec3::Zero();
+void CoupledSystem::slideWallsWithTheBox() {
+  // A plane DEM wall on a face of the box slides with that face's no-slip velocity (the
+  // rheometer's plates), so that its contacts, friction and lubrication links see the surface
+  // the fluid sees.
   const FluidCase& fc = fluid_.fluidCase();
-  for (int axis = 0; axis < 3; ++axis) {
-    if (std::abs(std::abs(w.normal[axis]) - 1) > 1e-9) continue;
-    const bool low = w.normal[axis] > 0;  // the normal points into the domain
-    const double face = low ? 0.0 : fc.cells[axis] * fc.voxelSize;
-    const BoundaryFace& bf = fc.faces[2 * axis + (low ? 0 : 1)];
-    if (bf.type == BoundaryType::Wall && std::abs(w.point[axis] - face) < 1e-6 * fc.voxelSize)
-      return Vec3(bf.velocity[0], bf.velocity[1], bf.velocity[2]);
+  const auto& walls = dem_.walls();
+  for (size_t w = 0; w < walls.size(); ++w) {
+    if (walls[w].kind != dem::Wall::Kind::Plane) continue;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::abs(std::abs(walls[w].normal[axis]) - 1) > 1e-9) continue;
+      const bool low = walls[w].normal[axis] > 0;  // the normal points into the domain
+      const double face = low ? 0.0 : fc.cells[axis] * fc.voxelSize;
+      const BoundaryFace& bf = fc.faces[2 * axis + (low ? 0 : 1)];
+      if (bf.type == BoundaryType::Wall &&
+          std::abs(walls[w].point[axis] - face) < 1e-6 * fc.voxelSize)
+        dem_.setWallVelocity(w, Vec3(bf.velocity[0], bf.velocity[1], bf.velocity[2]));
+    }
   }
-  return Vec3::Zero();
 }
 
 void CoupledSystem::linkBodies() {
@@ -97,7 +101,7 @@ void CoupledSystem::linkBodies() {
     l.wall = f.wall;
     l.armA = f.point - bodies[f.a].state.position;
     if (f.b >= 0) l.armB = f.point - (bodies[f.b].state.position + f.shift);
-    else l.wallVelocity = wallVelocity(f.wall);
+    else l.wallVelocity = dem_.walls()[f.wall].velocity;
     // The normal squeeze, F_b = -c n n^T (U_b - U_a), through the centres.
     const Eigen::Matrix3d p = f.damping * f.normal * f.normal.transpose();
     l.resistance.block<3, 3>(0, 0) = p;

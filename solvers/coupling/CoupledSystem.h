@@ -135,8 +135,8 @@ class CoupledSystem {
   size_t linkCount_ = 0;
   /// The DEM's lubrication links at the current poses, for the immersed boundary.
   void linkBodies();
-  /// Velocity of DEM wall `wall` for its links: a box face's no-slip velocity, else 0.
-  Vec3 wallVelocity(int wall) const;
+  /// Sets each plane DEM wall lying on a no-slip box face sliding at that face's velocity.
+  void slideWallsWithTheBox();
 };
 
 }  // namespace hfdib::coupling

@@ -147,11 +147,12 @@ std::vector<RegionResult> DemSystem::evaluateWork(const WorkItem& item,
   const RigidBody& a = bodies_[item.a];
   ItemRegions found = itemRegions(item, npo);
   std::vector<ContactRegion>& regions = found.regions;
-  Motion mb;  // walls are static
+  Motion mb;  // walls stay in place; a plane may slide in its own plane
   double rB = 0, massB = 0;  // massB 0: infinite (wall, fixed or prescribed body)
   int materialB = 0;
   if (item.wall >= 0) {
     materialB = walls_[item.wall].material;
+    mb.velocity = walls_[item.wall].velocity;
   } else {
     const RigidBody& b = bodies_[item.b];
     mb = motion[item.b];

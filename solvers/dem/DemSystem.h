@@ -38,6 +38,10 @@ struct Wall {
   LevelSet levelSet;            ///< static level-set wall (solid: negative)
   RigidPose pose;
   int material = 0;
+  /// plane: the velocity it slides at in its own plane (it stays in place): contacts and
+  /// friction see the surface moving (a rheometer's plates). Set by the coupling from the box
+  /// face the plane lies on.
+  Vec3 velocity = Vec3::Zero();
 };
 
 struct DemOptions {
@@ -94,6 +98,10 @@ class DemSystem {
               BodyKind kind = BodyKind::Free);
   void addWall(const Wall& wall);
   const std::vector<Wall>& walls() const { return walls_; }
+  /// Sliding velocity of plane wall w (its normal part is dropped).
+  void setWallVelocity(size_t w, const Vec3& v) {
+    walls_.at(w).velocity = v - v.dot(walls_[w].normal) * walls_[w].normal;
+  }
   /// Switches colloidal forces on (ColloidModel.h, docs/COLLOIDS.md); set the materials' Hamaker
   /// constants and zeta potentials on the returned model. Without this call there are none.
   ColloidModel& enableColloids(const ColloidOptions& options);

@@ -248,5 +248,40 @@ TEST(DemFriction, SphereSlidesAboveRollingLimit) {
   EXPECT_LE(errAlpha, 0.01);
 }
 
+// A sphere at rest on a plane that starts sliding at V along x (a conveyor belt; the
+// rheometer's plates are such walls, Wall::velocity). Friction accelerates it at mu g and spins
+// it at 5 mu g / (2 R) until its contact point moves with the belt, at t* = 2 V / (7 mu g); then
+// it rolls at 2 V / 7 (the angular momentum about the contact point is conserved: closed form).
+TEST(DemFriction, SphereOnASlidingWallRollsAtTwoSevenths) {
+  DemOptions o;
+  o.law = NormalLaw::LinearSpringDashpot;
+  o.gravity = Vec3(0, 0, -kG);
+  DemSystem dem(o);
+  const int s = dem.addShape(testutil::sphereShape(kRadius, 16, kRadius / 8));
+  const int mat = dem.addMaterial(inclineMaterial());
+  dem.addWall({Wall::Kind::Plane, Vec3::UnitZ(), Vec3::Zero(), {}, {}, mat});
+  const int b = dem.addBody(s, mat, Vec3(0, 0, kRadius), Quat::Identity());
+  dem.bodies()[b].state.position.z() = kRadius - dem.bodies()[b].mass * kG / 500;
+  const double dt = dem.stableTimeStep(), tc = dt * o.stepsPerContact;
+  for (int i = 0; i < static_cast<int>(kSettleContacts * tc / dt); ++i) dem.advance(dt);
+  const double belt = 0.05;  // m/s: t* = 2.9 ms, about 10 contact durations
+  dem.setWallVelocity(0, Vec3(belt, 0, 0.3));  // the normal part is dropped
+  const double tStar = 2 * belt / (7 * kMu * kG);
+  for (int i = 0; i < static_cast<int>(std::ceil(5 * tStar / dt)); ++i) dem.advance(dt);
+  const RigidBody& body = dem.bodies()[b];
+  const double v = body.state.velocity.x(), ref = 2 * belt / 7;
+  const double contact = v - body.angularVelocity().y() * kRadius;  // moves with the belt
+  const double err = std::abs(v / ref - 1);
+  fmt::print("sphere on a belt at {} m/s: v = {:.6f} m/s, 2 V / 7 = {:.6f} (error {:.2e}); "
+             "contact point {:.6f} m/s; wall normal velocity {:.1e}\n", belt, v, ref, err, contact,
+             dem.walls()[0].velocity.z());
+  hfdib::test::recordValidation("dem_sphere_on_sliding_wall", "speed_rel_error", err, 0, 0.01, "-",
+                                err <= 0.01);
+  // 1 %: the level-set inertia (16 voxels, ~0.5 %) and the lever arm R - delta / 2 (0.25 %).
+  EXPECT_LE(err, 0.01);
+  EXPECT_NEAR(contact / belt, 1, 0.01);
+  EXPECT_EQ(dem.walls()[0].velocity.z(), 0);
+}
+
 }  // namespace
 }  // namespace hfdib::dem
