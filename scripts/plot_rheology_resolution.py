@@ -34,6 +34,8 @@ def main():
     p.add_argument("runs")
     p.add_argument("-o", "--output", required=True)
     p.add_argument("--title", default="Rheometer, spheres: error against resolution and cost")
+    p.add_argument("--cpu-label", default="CPU seconds (user, 2 threads)",
+                   help="x label of the cost panel")
     a = p.parse_args()
     lines = [line for line in open(a.runs) if not line.startswith("#")]
     rows = sorted(csv.DictReader(lines), key=lambda r: float(r["cells_per_diameter"]))
@@ -49,7 +51,7 @@ def main():
         for ax, x in ((axes[0], cpd), (axes[1], cpu)):
             ax.plot(x[:-1], self_err, m + "-", label=f"{label}: |eta - eta(finest)|")
             ax.plot(x, kd, m + "--", mfc="none", label=f"{label}: distance to the KD band")
-    for ax, xl in ((axes[0], "cells per diameter"), (axes[1], "CPU seconds (user, 2 threads)")):
+    for ax, xl in ((axes[0], "cells per diameter"), (axes[1], a.cpu_label)):
         ax.set_xlabel(xl)
         ax.set_ylabel("error, %")
         ax.grid(alpha=0.3)
