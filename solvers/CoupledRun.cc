@@ -83,8 +83,10 @@ void declareCoupledParameters(ParameterSet& p) {
                 "Coupled runs with coupling.lubrication and coupling.body_update = \"implicit\": "
                 "also the tangential and rotational lubrication of the gap, the log(h_c / h) "
                 "terms of the two-sphere resistance (Jeffrey & Onishi 1984; at a wall Goldman, "
-                "Cox & Brenner 1967), below the same cut-off (solvers/dem/GapResistance.h). For "
-                "non-spherical bodies the bounding radii stand in for the local ones.");
+                "Cox & Brenner 1967), below their own cut-off "
+                "coupling.lubrication_tangential_cutoff (solvers/dem/GapResistance.h). For "
+                "non-spherical bodies the bounding radii stand in for the local ones. Off: at "
+                "phi = 0.3-0.4 it overshoots the KD band (docs/VALIDATION.md).");
   p.declareReal("coupling.lubrication_tangential_cutoff", 0.5, 0.05, 4.0, "cells",
                 "Coupled runs with coupling.lubrication_tangential: the cut-off gap of the "
                 "tangential terms in fluid cells. The resolved flow, with the forcing's fade, "

@@ -60,6 +60,12 @@ inline double rotationCoupling(double mu, double a, double ao) {
   return 0.8 * std::numbers::pi * mu * a * a * l * (4 + l) / ((1 + l) * (1 + l));
 }
 
+/// c of a sphere of radius a whose partner has radius a_o (infinite: a wall).
+inline double spinResistance(double mu, double a, double ao) {
+  const double share = std::isinf(ao) ? 1.0 : (ao / a) / (1 + ao / a);
+  return 3.2 * std::numbers::pi * mu * a * a * a * share;
+}
+
 }  // namespace detail
 
 /// The resistance R of a gap between body A (radius radiusA) and body B (radiusB; infinity: a
@@ -78,7 +84,7 @@ inline Mat12 tangentialResistance(double mu, double radiusA, double radiusB,
   const double shape = wall ? 8.0 / 15.0 : (4.0 / 15.0) * (2 + l + 2 * l * l) / ((1 + l) * (1 + l));
   const double kA = 6 * pi * mu * rStar * shape;
   const double gA = detail::rotationCoupling(mu, a, b);
-  const double cA = wall ? 3.2 * pi * mu * a * a * a : 3.2 * pi * mu * a * a * a * l / (1 + l);
+  const double cA = detail::spinResistance(mu, a, b);
   const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose(), N = detail::cross(n);
   // Rows of A (force, torque) against the columns (U_A, Omega_A, U_B, Omega_B).
   r.block<3, 3>(0, 0) = kA * P;
@@ -90,7 +96,7 @@ inline Mat12 tangentialResistance(double mu, double radiusA, double radiusB,
   if (!wall) {
     // B sees the normal -n and the relative velocity U_B - U_A.
     const double gB = detail::rotationCoupling(mu, b, a);
-    const double cB = 3.2 * pi * mu * b * b * b * (a / b) / (1 + a / b);
+    const double cB = detail::spinResistance(mu, b, a);
     const double cAB = 0.8 * pi * mu * rStar * rStar * (a + b);
     r.block<3, 3>(0, 9) = -gB * N;
     r.block<3, 3>(3, 9) = cAB * P;
