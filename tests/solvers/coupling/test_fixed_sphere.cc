@@ -41,7 +41,7 @@ struct DragResult {
 };
 
 DragResult runSphere(double re, double cellsPerDiameter, double widthInD, double lengthInD,
-                     bool inactiveInterior = false) {
+                     double upstreamInD = 4, bool inactiveInterior = false) {
   const auto t0 = std::chrono::steady_clock::now();
   const double D = 1, U = 1, nu = U * D / re, h = D / cellsPerDiameter;
   const int nx = static_cast<int>(std::lround(lengthInD * cellsPerDiameter));
@@ -57,10 +57,8 @@ DragResult runSphere(double re, double cellsPerDiameter, double widthInD, double
     p.applyOverride(o);
   std::vector<ImmersedBody> bodies(1);
   bodies[0].levelSet = buildLevelSet(SphereShape{0.5 * D}, couplingResolution(cellsPerDiameter));
-  // 4 D behind the inlet (HFDIB_SPHERE_UPSTREAM, in D, for the Sweep); the rest of the box is wake.
-  const char* upstream = std::getenv("HFDIB_SPHERE_UPSTREAM");
-  bodies[0].pose.position_m =
-      Vec3((upstream ? std::atof(upstream) : 4.0) * D, 0.5 * ny * h, 0.5 * ny * h);
+  // upstreamInD behind the inlet; the rest of the box is wake.
+  bodies[0].pose.position_m = Vec3(upstreamInD * D, 0.5 * ny * h, 0.5 * ny * h);
   FluidCase fc = fluidCaseFromParameters(p);
   if (inactiveInterior) fc.solid = staticSolidCells(bodies, h);
   FluidSolver solver(fc);
@@ -112,16 +110,19 @@ double envOr(const char* key, double fallback) {
 
 // The assertion is against Clift, Grace & Weber, the standard drag curve; Schiller-Naumann is a
 // simpler fit that lies 2-4 % below it at Re = 10-20 (both are printed and recorded).
-void checkDrag(double re, double cpd, double width, double length, double tolerance) {
+void checkDrag(double re, double cpd, double width, double length, double tolerance,
+               double upstream = 4) {
   const DragRow ref = reference(re);
-  const DragResult r = runSphere(re, cpd, width, length);
+  const DragResult r = runSphere(re, cpd, width, length, upstream);
   const double err = r.cd / ref.cdCGW - 1, errSN = r.cd / ref.cdSN - 1;
-  fmt::print("fixed sphere Re {} at {} cells/D, box {} D x {} D^2: C_D {:.4f} (Clift-Grace-Weber "
+  fmt::print("fixed sphere Re {} at {} cells/D, box {} D x {} D^2, inlet {} D upstream: C_D {:.4f} (Clift-Grace-Weber "
              "{:.4f}, {:+.2f} %; Schiller-Naumann {:.4f}, {:+.2f} %), t = {:.1f} D/U, last change "
-             "{:.1e}, {} steps, {} cells, {:.1f} s\n", re, cpd, length, width, r.cd, ref.cdCGW,
+             "{:.1e}, {} steps, {} cells, {:.1f} s\n", re, cpd, length, width, upstream, r.cd, ref.cdCGW,
              100 * err, ref.cdSN, 100 * errSN, r.time, r.change, r.steps, r.cells, r.seconds);
   std::fflush(stdout);
-  const std::string name = fmt::format("ib_fixed_sphere_Re{}_{}cpd_W{}D", re, cpd, width);
+  const std::string name =
+      upstream == 4 ? fmt::format("ib_fixed_sphere_Re{}_{}cpd_W{}D", re, cpd, width)
+                    : fmt::format("ib_fixed_sphere_Re{}_{}cpd_W{}D_up{}D", re, cpd, width, upstream);
   test::recordValidation(name, "drag_rel_error_CGW", err, 0, tolerance, "-",
                          std::abs(err) <= tolerance);
   test::recordValidation(name, "drag_rel_error_SN", errSN, 0, tolerance + 0.04, "-",
@@ -140,7 +141,7 @@ TEST(FixedSphere, Re20) { checkDrag(20, 8, 10, 10, 0.05); }
 // band become walls at rest, so C_D may change only by the slightly different pressure inside the
 // body: 0.5 % (the issue names no figure; the fixed-sphere tolerance is 3-5 %).
 TEST(FixedSphere, InactiveInterior) {
-  const DragResult full = runSphere(20, 8, 5, 8), carved = runSphere(20, 8, 5, 8, true);
+  const DragResult full = runSphere(20, 8, 5, 8), carved = runSphere(20, 8, 5, 8, 4, true);
   const double diff = carved.cd / full.cd - 1;
   fmt::print("fixed sphere Re 20, 8 cells/D, 5 D x 8 D: C_D {:.5f} with the interior active ({} "
              "cells, {} steps, {:.1f} s), {:.5f} without it ({} cells, {} steps, {:.1f} s): "
@@ -165,12 +166,23 @@ TEST(FixedSphere, InactiveInterior) {
   EXPECT_NEAR(double(full.cells - carved.cells), double(inside), 8.0);
 }
 
-// Long: Re and width from HFDIB_SPHERE_RE (1, 10, 20, 50, 100, 200) and HFDIB_SPHERE_W (in D),
-// resolution HFDIB_SPHERE_CPD, box length HFDIB_SPHERE_L; the issue's 3 %.
+// By hand (not in CTest): Re and width from HFDIB_SPHERE_RE (1, 10, 20, 50, 100, 200) and HFDIB_SPHERE_W (in D),
+// resolution HFDIB_SPHERE_CPD, box length HFDIB_SPHERE_L, inlet distance HFDIB_SPHERE_UPSTREAM;
+// the issue's 3 %.
 TEST(FixedSphere, Sweep) {
   checkDrag(envOr("HFDIB_SPHERE_RE", 100), envOr("HFDIB_SPHERE_CPD", 8), envOr("HFDIB_SPHERE_W", 8),
-            envOr("HFDIB_SPHERE_L", 14), envOr("HFDIB_SPHERE_TOL", 0.03));
+            envOr("HFDIB_SPHERE_L", 14), envOr("HFDIB_SPHERE_TOL", 0.03),
+            envOr("HFDIB_SPHERE_UPSTREAM", 4));
 }
+
+// Long: the issue's figures at the boxes and resolutions that meet them (docs/VALIDATION.md,
+// "Fixed sphere in a uniform stream"). The tolerance is the issue's 3 % against CGW; the box
+// effect left is measured beside it: Re 1, W = 5 / 10 / 15 D fall off as W^-2.85, which leaves
+// ~0.8 points at 15 D; Re 10, W = 10 -> 15 D moved C_D by 0.3 points (~0.1 left by the fit), the
+// inlet 4 -> 8 D upstream by 1.9; Re 100, W = 5 -> 10 D by 3.4 points at 8 cells/D.
+TEST(FixedSphere, Re1Wide) { checkDrag(1, 8, 15, 16, 0.03, 10); }      // 1.84 M cells, ~12 min
+TEST(FixedSphere, Re10Wide) { checkDrag(10, 8, 15, 18, 0.03, 8); }     // 2.07 M cells, ~5 min
+TEST(FixedSphere, Re100Fine) { checkDrag(100, 16, 10, 12, 0.03); }     // 4.9 M cells, ~2 h
 
 }  // namespace
 }  // namespace hfdib::coupling
