@@ -85,6 +85,9 @@ class CoupledSystem {
   /// out of the fluid grid the pressure on the walls of that core (StaticWalls.h).
   const std::vector<HydroLoad>& hydroLoads() const { return loads_; }
   const ImmersedBoundary& immersedBoundary() const { return ib_; }
+  /// The bodies as projected at the start of the last step: the loads' arms start from these
+  /// centres.
+  const std::vector<ImmersedBody>& immersedBodies() const { return bodies_; }
   /// Largest body speed times dt over the cell size, for the time-step rule (a body should move
   /// at most a fraction of a cell per fluid step).
   double bodyCourant(double dt) const;

@@ -180,6 +180,7 @@ const StepStats& FluidSolver::step(double dt) {
   const auto tStart = Clock::now();
 
   // 1. Explicit terms: AB2 advection (AB1 on the first step), old pressure gradient, body force.
+  for (int f = 0; f < 6; ++f) stepWallShear_[f] = mac_.wallShearStress(u_, f, nu);
   mac_.advection(u_, adv_);
   stats_.secondsAdvection = secondsSince(tStart);
   const auto tViscous = Clock::now();
@@ -215,6 +216,10 @@ const StepStats& FluidSolver::step(double dt) {
   for (int a = 0; a < 3; ++a)
     forEachIndex(n, [&](size_t c) { u_[a][c] += delta_[a][c]; });
   mac_.extrapolateOutlets(u_);
+  for (int f = 0; f < 6; ++f) {
+    const Vec3d predictor = mac_.wallShearStress(u_, f, nu);
+    for (int a = 0; a < 3; ++a) stepWallShear_[f][a] = 0.5 * (stepWallShear_[f][a] + predictor[a]);
+  }
   stats_.secondsViscous = secondsSince(tViscous);
   if (forcing_) {
     const auto tForcing = Clock::now();
@@ -289,6 +294,12 @@ double FluidSolver::maxDivergence() const {
 
 Vec3d FluidSolver::wallShearStress(int face) const {
   Vec3d t = mac_.wallShearStress(u_, face, case_.viscosity);
+  for (auto& v : t) v *= case_.density;
+  return t;
+}
+
+Vec3d FluidSolver::stepWallShearStress(int face) const {
+  Vec3d t = stepWallShear_[face];
   for (auto& v : t) v *= case_.density;
   return t;
 }

@@ -5,6 +5,7 @@
 // Timmermans et al. 1996): Adams-Bashforth 2 (variable step) for advection, Crank-Nicolson for
 // viscosity (implicit, so dt is set by advection), then a projection solved by MGPCG.
 // See docs/METHOD.md for the full algorithm.
+#include <array>
 #include <functional>
 #include <iosfwd>
 #include <memory>
@@ -58,6 +59,11 @@ class FluidSolver {
   double kineticEnergy() const;  ///< J (density * 1/2 sum u^2 dV)
   double maxDivergence() const;  ///< 1/s
   Vec3d wallShearStress(int face) const;  ///< Pa, mean tangential traction on a wall face
+  /// Pa, the wall's mean traction over the last step as the momentum balance used it: the
+  /// Crank-Nicolson mean of the flux at the start of the step and after the viscous predictor
+  /// (before the forcing). Differs from wallShearStress(face) where the forcing moves the faces
+  /// next to the wall (a body within a cell of it).
+  Vec3d stepWallShearStress(int face) const;
   const StepStats& lastStep() const { return stats_; }
   bool finite(std::string* field) const;
 
@@ -96,6 +102,7 @@ class FluidSolver {
   double time_ = 0, dtPrev_ = 0;
   long steps_ = 0;
   StepStats stats_;
+  std::array<Vec3d, 6> stepWallShear_{};  // stepWallShearStress, kinematic
 };
 
 }  // namespace hfdib

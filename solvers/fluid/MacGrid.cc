@@ -345,7 +345,8 @@ Vec3d MacGrid::wallShearStress(const FaceField& u, int face, double viscosity) c
   for (int a = 0; a < 3; ++a) {
     // The scheme's own wall flux (ghost 2 u_w - u half a cell beyond): du/dn = 2 (u1 - u_w) / h.
     // It is what the discrete momentum balance uses, so the wall stress balances the body force
-    // and the momentum flux exactly (a one-sided higher-order gradient does not).
+    // and the momentum flux exactly (a one-sided higher-order gradient does not), as long as no
+    // forcing moves the faces next to the wall (FluidSolver::stepWallShearStress).
     double sum = 0;
     for (int64_t f : w.faces[a]) sum += 0.5 * 2 * (u[a][f] - uWall[a]) / h;
     tau[a] = viscosity * sum / double(w.cells);

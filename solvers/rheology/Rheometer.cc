@@ -286,8 +286,13 @@ class Recorder {
       if (w >= 0 && static_cast<size_t>(w) < contacts.size()) fx += contacts[w].x();
       return fx / (setup_.lengthX * setup_.lengthY);
     };
-    const double tb = fluid.wallShearStress(4)[0] + bodyShear(bottomWall_);
-    const double tt = fluid.wallShearStress(5)[0] + bodyShear(topWall_);
+    // The fluid's part is the flux the step's momentum balance carried into each plate
+    // (stepWallShearStress). The end-of-step gradient (wallShearStress) also counts the
+    // forcing's pull on the faces next to a plate that a body nearly touches, which the plate
+    // never receives: at phi = 0.4 it read 7 % above the bodies' first moment, the consistent
+    // estimate (docs/RHEOLOGY.md, "Plates against stresslets").
+    const double tb = fluid.stepWallShearStress(4)[0] + bodyShear(bottomWall_);
+    const double tt = fluid.stepWallShearStress(5)[0] + bodyShear(topWall_);
     time_.push_back(fluid.time());
     tauBottom_.push_back(tb);
     tauTop_.push_back(tt);
@@ -295,13 +300,19 @@ class Recorder {
     // Lubrication: in the hydrodynamic loads when the coupling solves it, else the DEM's.
     lubrication_ = coupled.lubrication().enabled() ? coupled.lubrication() : dem_->lubrication();
     stresslet_.push_back(stressletViscosity(setup_, coupled.hydroLoads(), dem_->contactMoments()));
+    const FirstMoments m = firstMoments(coupled);
+    firstMoment_.push_back(m.viscosity);
+    imbalance_.push_back(m.imbalance);
   }
 
   void finish(const std::string& dir, double wallSeconds) const {
-    std::string csv = "time,strain,tau_bottom,tau_top,eta_r_wall,eta_r_stresslet\n";
+    std::string csv =
+        "time,strain,tau_bottom,tau_top,eta_r_wall,eta_r_stresslet,eta_r_first_moment,"
+        "imbalance\n";
     for (size_t i = 0; i < time_.size(); ++i)
-      csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", time_[i],
-                         strain(i), tauBottom_[i], tauTop_[i], wall_[i], stresslet_[i]);
+      csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n",
+                         time_[i], strain(i), tauBottom_[i], tauTop_[i], wall_[i], stresslet_[i],
+                         firstMoment_[i], imbalance_[i]);
     writeFileAtomic(dir + "/rheology.csv", csv);
     const stats::SteadyEstimate w = stats::steadyMean(wall_), s = stats::steadyMean(stresslet_);
     const double phi = bodies_ * facts_.volume / setup_.volume();
@@ -357,7 +368,32 @@ class Recorder {
   /// Strain gamma t of sample i (0 past the end).
   double strain(size_t i) const { return i < time_.size() ? time_[i] * setup_.shearRate : 0.0; }
 
-  std::vector<double> time_, tauBottom_, tauTop_, wall_, stresslet_;
+  /// Two checks of the stresslet estimate (docs/RHEOLOGY.md, "Plates against stresslets"), in
+  /// units of mu gamma V. viscosity: 1 + the first moment of the bodies' loads about the
+  /// mid-plane, sum_a (z_a - H/2) F_a,x + M_a,zx, which for frictionless bodies under normal
+  /// links equals the plates' eta_r in steady Stokes flow (the forcing's momentum balance over
+  /// the box; pair links cancel). imbalance: sum_a (z_a - H/2) (F_a + F_contact,a)_x, zero on
+  /// average when each body's hydrodynamic and contact forces balance; the stresslet sum
+  /// (centre arms) is viscosity less imbalance.
+  struct FirstMoments {
+    double viscosity = 1, imbalance = 0;
+  };
+  FirstMoments firstMoments(const coupling::CoupledSystem& coupled) const {
+    const std::vector<coupling::HydroLoad>& loads = coupled.hydroLoads();
+    const std::vector<coupling::ImmersedBody>& bodies = coupled.immersedBodies();
+    const std::vector<Vec3>& contact = dem_->contactForces();
+    const double mid = 0.5 * setup_.gap;
+    double first = 0, imbalance = 0;
+    for (size_t a = 0; a < loads.size() && a < bodies.size(); ++a) {
+      const double z = bodies[a].pose.position_m.z() - mid;
+      first += z * loads[a].force.x() + loads[a].moment(2, 0);
+      imbalance += z * (loads[a].force.x() + (a < contact.size() ? contact[a].x() : 0.0));
+    }
+    const double scale = setup_.volume() * setup_.density * setup_.viscosity * setup_.shearRate;
+    return {1 + first / scale, imbalance / scale};
+  }
+
+  std::vector<double> time_, tauBottom_, tauTop_, wall_, stresslet_, firstMoment_, imbalance_;
   int bottomWall_ = -1, topWall_ = -1;  // the plates' DEM walls
 };
 
