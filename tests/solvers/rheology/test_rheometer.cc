@@ -130,13 +130,33 @@ TEST(Rheometer, DiluteSpheresEinstein) {
   test::recordValidation(fmt::format("rheometer_dilute_stresslet_{}cpd", int(cpd)),
                          "relative_viscosity", eta[0], einstein, 0.02 * einstein, "-", ok);
   EXPECT_TRUE(ok);
-  // The plates see the same stress through the fluid (momentum balance across the gap); they
-  // also carry the contact stresses, which the stresslets leave out, and average more slowly
-  // (wider interval). 1.5 %: 3 times the plates' 95 % half width of the 8-cell run (0.45 %).
+  // The plates see the same stress through the fluid (momentum balance across the gap) and
+  // average more slowly (wider interval). 1.5 %: 3 times the plates' 95 % half width of the
+  // 8-cell run (0.45 %).
   const bool agree = std::abs(eta[1] / eta[0] - 1) <= 0.015;
   test::recordValidation(fmt::format("rheometer_dilute_plates_vs_stresslet_{}cpd", int(cpd)),
                          "ratio", eta[1] / eta[0], 1.0, 0.015, "-", agree);
   EXPECT_TRUE(agree);
+  // The box's momentum balance, step by step the same series (docs/RHEOLOGY.md): over strains
+  // 1-5 the plates' flux equals the first moment of the bodies' loads up to the change of the
+  // velocity profile's own moment over the window and the Reynolds stress (Re_p = 0.1). 1 %:
+  // measured 0.4 % at phi = 0.1 and 0.1 % at 0.2-0.3 in the validation box (session 14); the
+  // end-of-step plates of sessions 5-13 failed it at phi = 0.4 by 7 %. The bodies' force balance
+  // (imbalance, in units of eta_r) is 6e-4 at phi = 0.1-0.2: 2e-3 allowed.
+  const std::vector<double> plates = series.values("eta_r_wall"),
+                            first = series.values("eta_r_first_moment"),
+                            imbalance = series.values("imbalance");
+  double sp = 0, sf = 0, si = 0;
+  int n = 0;
+  for (size_t i = 0; i < st.size(); ++i)
+    if (st[i] >= 1) sp += plates[i], sf += first[i], si += imbalance[i], ++n;
+  const double balance = sp / sf - 1, meanImbalance = si / n;
+  fmt::print("plates {:.4f} against the loads' first moment {:.4f} ({:+.3f} %), imbalance {:.2e} "
+             "(means over strains 1-{:g})\n", sp / n, sf / n, 100 * balance, meanImbalance, strain);
+  const bool balanced = std::abs(balance) <= 0.01 && std::abs(meanImbalance) <= 2e-3;
+  test::recordValidation(fmt::format("rheometer_dilute_momentum_balance_{}cpd", int(cpd)),
+                         "plates_over_first_moment", sp / sf, 1.0, 0.01, "-", balanced);
+  EXPECT_TRUE(balanced);
 }
 
 TEST(Rheometer, OwnedKeysAreRefused) {
