@@ -368,7 +368,7 @@ class Recorder {
   /// Strain gamma t of sample i (0 past the end).
   double strain(size_t i) const { return i < time_.size() ? time_[i] * setup_.shearRate : 0.0; }
 
-  /// Two checks of the stresslet estimate (docs/RHEOLOGY.md, "Plates against stresslets"), in
+  /// Two checks of the stresslet estimate (docs/RHEOLOGY.md, "What it measures"), in
   /// units of mu gamma V. viscosity: 1 + the first moment of the bodies' loads about the
   /// mid-plane, sum_a (z_a - H/2) F_a,x + M_a,zx, which for frictionless bodies under normal
   /// links equals the plates' eta_r in steady Stokes flow (the forcing's momentum balance over
