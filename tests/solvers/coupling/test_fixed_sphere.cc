@@ -115,10 +115,11 @@ void checkDrag(double re, double cpd, double width, double length, double tolera
   const DragRow ref = reference(re);
   const DragResult r = runSphere(re, cpd, width, length, upstream);
   const double err = r.cd / ref.cdCGW - 1, errSN = r.cd / ref.cdSN - 1;
-  fmt::print("fixed sphere Re {} at {} cells/D, box {} D x {} D^2, inlet {} D upstream: C_D {:.4f} (Clift-Grace-Weber "
-             "{:.4f}, {:+.2f} %; Schiller-Naumann {:.4f}, {:+.2f} %), t = {:.1f} D/U, last change "
-             "{:.1e}, {} steps, {} cells, {:.1f} s\n", re, cpd, length, width, upstream, r.cd, ref.cdCGW,
-             100 * err, ref.cdSN, 100 * errSN, r.time, r.change, r.steps, r.cells, r.seconds);
+  fmt::print("fixed sphere Re {} at {} cells/D, box {} D x {} D^2, inlet {} D upstream: C_D "
+             "{:.4f} (Clift-Grace-Weber {:.4f}, {:+.2f} %; Schiller-Naumann {:.4f}, {:+.2f} %), "
+             "t = {:.1f} D/U, last change {:.1e}, {} steps, {} cells, {:.1f} s\n",
+             re, cpd, length, width, upstream, r.cd, ref.cdCGW, 100 * err, ref.cdSN, 100 * errSN,
+             r.time, r.change, r.steps, r.cells, r.seconds);
   std::fflush(stdout);
   const std::string name =
       upstream == 4 ? fmt::format("ib_fixed_sphere_Re{}_{}cpd_W{}D", re, cpd, width)
@@ -166,9 +167,9 @@ TEST(FixedSphere, InactiveInterior) {
   EXPECT_NEAR(double(full.cells - carved.cells), double(inside), 8.0);
 }
 
-// By hand (not in CTest): Re and width from HFDIB_SPHERE_RE (1, 10, 20, 50, 100, 200) and HFDIB_SPHERE_W (in D),
-// resolution HFDIB_SPHERE_CPD, box length HFDIB_SPHERE_L, inlet distance HFDIB_SPHERE_UPSTREAM;
-// the 3 %.
+// By hand (not in CTest): Re and width from HFDIB_SPHERE_RE (1, 10, 20, 50, 100, 200) and
+// HFDIB_SPHERE_W (in D), resolution HFDIB_SPHERE_CPD, box length HFDIB_SPHERE_L, inlet distance
+// HFDIB_SPHERE_UPSTREAM; the 3 %.
 TEST(FixedSphere, Sweep) {
   checkDrag(envOr("HFDIB_SPHERE_RE", 100), envOr("HFDIB_SPHERE_CPD", 8), envOr("HFDIB_SPHERE_W", 8),
             envOr("HFDIB_SPHERE_L", 14), envOr("HFDIB_SPHERE_TOL", 0.03),
@@ -180,9 +181,10 @@ TEST(FixedSphere, Sweep) {
 // effect left is measured beside it: Re 1, W = 5 / 10 / 15 D fall off as W^-2.85, which leaves
 // ~0.8 points at 15 D; Re 10, W = 10 -> 15 D moved C_D by 0.3 points (~0.1 left by the fit), the
 // inlet 4 -> 8 D upstream by 1.9; Re 100, W = 5 -> 10 D by 3.4 points at 8 cells/D.
-TEST(FixedSphere, Re1Wide) { checkDrag(1, 8, 15, 16, 0.03, 10); }      // 1.84 M cells, ~12 min
-TEST(FixedSphere, Re10Wide) { checkDrag(10, 8, 15, 18, 0.03, 8); }     // 2.07 M cells, ~5 min
-TEST(FixedSphere, Re100Fine) { checkDrag(100, 16, 10, 12, 0.03); }     // 4.9 M cells, ~2 h
+// Measured run times on 1 thread (docs/BENCHMARKS.md): 702 s, 294 s, 1915 s.
+TEST(FixedSphere, Re1Wide) { checkDrag(1, 8, 15, 16, 0.03, 10); }   // 1.84 M cells
+TEST(FixedSphere, Re10Wide) { checkDrag(10, 8, 15, 18, 0.03, 8); }  // 2.07 M cells
+TEST(FixedSphere, Re100Fine) { checkDrag(100, 16, 10, 12, 0.03); }  // 4.92 M cells
 
 }  // namespace
 }  // namespace hfdib::coupling

@@ -148,8 +148,13 @@ TEST(Rheometer, DiluteSpheresEinstein) {
                             imbalance = series.values("imbalance");
   double sp = 0, sf = 0, si = 0;
   int n = 0;
-  for (size_t i = 0; i < st.size(); ++i)
-    if (st[i] >= 1) sp += plates[i], sf += first[i], si += imbalance[i], ++n;
+  for (size_t i = 0; i < st.size(); ++i) {
+    if (st[i] < 1) continue;
+    sp += plates[i];
+    sf += first[i];
+    si += imbalance[i];
+    ++n;
+  }
   const double balance = sp / sf - 1, meanImbalance = si / n;
   fmt::print("plates {:.4f} against the loads' first moment {:.4f} ({:+.3f} %), imbalance {:.2e} "
              "(means over strains 1-{:g})\n", sp / n, sf / n, 100 * balance, meanImbalance, strain);
