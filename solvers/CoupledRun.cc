@@ -93,7 +93,15 @@ void declareCoupledParameters(ParameterSet& p) {
                 "carries the tangential resistance closer to contact than the squeeze. 0.5 is "
                 "fitted on a sphere sliding along a wall at 8 cells/D (0.44-0.51 cells from gaps "
                 "of 0.4-0.1 cells; then within 3 % of Goldman, Cox & Brenner; "
-                "docs/VALIDATION.md).");
+                "docs/VALIDATION.md). Between two bodies: "
+                "coupling.lubrication_tangential_cutoff_pair.");
+  p.declareReal("coupling.lubrication_tangential_cutoff_pair", 1.0, 0.05, 4.0, "cells",
+                "Coupled runs with coupling.lubrication_tangential: the tangential terms' cut-off "
+                "gap between two bodies, in fluid cells. 1.0 is fitted on two spheres sliding "
+                "past and rolling against each other at 8 cells/D (0.94-1.07 cells from gaps of "
+                "0.4-0.1 cells for the sliding force and the couples; then within 5 % of the "
+                "exact two-sphere resistance; docs/VALIDATION.md). The forcing's fade between "
+                "two surfaces frees more of the gap than at a wall.");
 }
 
 namespace {
@@ -223,7 +231,8 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
                    p.getReal("coupling.lubrication_cutoff") * r.fc.voxelSize,
                    p.getReal("coupling.lubrication_min_gap"),
                    p.getBool("coupling.lubrication_tangential"),
-                   p.getReal("coupling.lubrication_tangential_cutoff") * r.fc.voxelSize};
+                   p.getReal("coupling.lubrication_tangential_cutoff") * r.fc.voxelSize,
+                   p.getReal("coupling.lubrication_tangential_cutoff_pair") * r.fc.voxelSize};
   if (lubrication.tangential && !implicit)
     throw InputError(fmt::format("{}coupling.lubrication_tangential = true needs "
                                  "coupling.body_update = \"implicit\" (the DEM's explicit "

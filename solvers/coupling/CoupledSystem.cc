@@ -113,7 +113,7 @@ void CoupledSystem::linkBodies() {
     if (lubrication_.tangential)
       l.resistance += dem::tangentialResistance(
           lubrication_.viscosity, radius(f.a), f.b >= 0 ? radius(f.b) : inf, f.normal,
-          dem::tangentialLogFactor(lubrication_, f.gap, f.effectiveRadius));
+          dem::tangentialLogFactor(lubrication_, f.gap, f.effectiveRadius, f.b < 0));
     links.push_back(l);
   }
   linkCount_ = links.size();

@@ -6,6 +6,7 @@
 
 #include "solvers/dem/ContactLens.h"
 #include "solvers/dem/DemSystemImpl.h"
+#include "solvers/dem/GapResistance.h"
 #include "solvers/dem/NarrowPhase.h"
 
 namespace hfdib::dem {
@@ -279,7 +280,7 @@ void DemSystem::computeForces(double dt) {
 
 std::vector<LubricationLink> DemSystem::lubricationLinks(const LubricationOptions& options) const {
   if (!options.enabled()) return {};
-  const NarrowPhaseOptions npo = narrowPhaseOptions(options.cutoff);
+  const NarrowPhaseOptions npo = narrowPhaseOptions(options.range());
   // Its own Verlet list: a wider margin than the contacts' would rebuild theirs every call.
   const std::vector<WorkItem> items = gatherWork(npo.margin, impl_->lubricationPairs);
   std::vector<std::vector<LubricationLink>> found(items.size());
@@ -287,7 +288,11 @@ std::vector<LubricationLink> DemSystem::lubricationLinks(const LubricationOption
     const WorkItem& item = items[k];
     for (const ContactRegion& r : itemRegions(item, npo).regions) {
       const double c = lubricationDampingAt(options, -r.overlap, r.effectiveRadius);
-      if (c > 0)
+      // A link also where only the tangential terms act (their cut-off may exceed the squeeze's).
+      const bool tangential =
+          options.tangential &&
+          tangentialLogFactor(options, -r.overlap, r.effectiveRadius, item.b < 0) > 0;
+      if (c > 0 || tangential)
         found[k].push_back({item.a, item.b, item.wall, item.shift, r.normal, r.point, c,
                             -r.overlap, r.effectiveRadius});
     }

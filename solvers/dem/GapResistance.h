@@ -9,7 +9,7 @@
 //
 // Only the part of the gap the fluid grid does not resolve is added, as for the normal squeeze
 // (Lubrication.h): the log factor is L = ln(h_t / max(h, h_min)) below the cut-off h_t, 0 beyond
-// (h_t: LubricationOptions::tangentialCutoff, else the squeeze's h_c).
+// (h_t: LubricationOptions::tangentialCutoffFor, one for walls and one between bodies).
 // For sphere alpha of radius a with unit normal n towards the other body (radius a_o,
 // lambda = a_o / a, R* = a a_o / (a + a_o)), relative velocity dU = U_alpha - U_o and
 // P = I - n n^T:
@@ -36,10 +36,11 @@ namespace hfdib::dem {
 
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 
-/// L = ln(h_t / max(h, h_min R*)) for a gap h below the cut-off h_t, 0 beyond (or when off).
-inline double tangentialLogFactor(const LubricationOptions& o, double gap,
-                                  double effectiveRadius) {
-  const double cutoff = o.tangentialCutoff > 0 ? o.tangentialCutoff : o.cutoff;
+/// L = ln(h_t / max(h, h_min R*)) for a gap h below the cut-off h_t (of a gap with a wall or
+/// between two bodies), 0 beyond (or when off).
+inline double tangentialLogFactor(const LubricationOptions& o, double gap, double effectiveRadius,
+                                  bool wall) {
+  const double cutoff = o.tangentialCutoffFor(wall);
   if (!o.enabled() || gap >= cutoff || !(effectiveRadius > 0)) return 0;
   const double h = std::max(gap, o.minGap * effectiveRadius);
   return h < cutoff ? std::log(cutoff / h) : 0.0;

@@ -26,10 +26,25 @@ struct LubricationOptions {
   /// Also the tangential and rotational log terms (GapResistance.h); only the coupling's
   /// implicit update applies them.
   bool tangential = false;
-  /// Their cut-off h_t, m (0: the normal cut-off). The resolved flow carries the tangential
-  /// resistance closer to contact than the squeeze (docs/VALIDATION.md, sliding sphere).
+  /// Their cut-off h_t between a body and a wall, m (0: the normal cut-off). The resolved flow
+  /// carries the tangential resistance closer to contact than the squeeze (docs/VALIDATION.md,
+  /// sliding sphere).
   double tangentialCutoff = 0;
+  /// Their cut-off between two bodies, m (0: tangentialCutoff). The forcing's fade between two
+  /// surfaces frees more of the gap than at a wall, so the resolved flow gives up the
+  /// tangential resistance further out (docs/VALIDATION.md, two spheres sliding and rolling).
+  double pairTangentialCutoff = 0;
   bool enabled() const { return viscosity > 0 && cutoff > 0; }
+  /// h_t for a gap with a wall (wall = true) or between two bodies.
+  double tangentialCutoffFor(bool wall) const {
+    const double t = tangentialCutoff > 0 ? tangentialCutoff : cutoff;
+    return !wall && pairTangentialCutoff > 0 ? pairTangentialCutoff : t;
+  }
+  /// The widest gap that takes any sub-grid load.
+  double range() const {
+    return tangential ? std::max({cutoff, tangentialCutoffFor(true), tangentialCutoffFor(false)})
+                      : cutoff;
+  }
 };
 
 /// The damping c = dF/dv_n (N s/m) of a surface pair at gap h (negative: in contact); 0 beyond

@@ -337,8 +337,10 @@ class Recorder {
                            ? nlohmann::json{{"cutoff_cells", lub.cutoff / h_},
                                             {"min_gap_over_radius", lub.minGap}}
                            : nlohmann::json(false);
-    if (lub.enabled() && lub.tangential)
-      j["lubrication"]["tangential_cutoff_cells"] = lub.tangentialCutoff / h_;
+    if (lub.enabled() && lub.tangential) {
+      j["lubrication"]["tangential_cutoff_cells"] = lub.tangentialCutoffFor(true) / h_;
+      j["lubrication"]["tangential_cutoff_pair_cells"] = lub.tangentialCutoffFor(false) / h_;
+    }
     if (setup_.compress)
       j["seeding"] = {{"method", "compress"},
                       {"height_ratio", seeding_.heightRatio},

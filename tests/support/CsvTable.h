@@ -39,14 +39,18 @@ inline std::vector<std::string> splitCsvLine(const std::string& line) {
   return cells;
 }
 
-/// Reads `path`; throws std::runtime_error if it cannot be opened.
+/// Reads `path`, skipping lines that start with '#' (a reference table's source notes); throws
+/// std::runtime_error if it cannot be opened.
 inline CsvTable readCsv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
   CsvTable t;
   std::string line;
-  if (std::getline(in, line)) t.names = splitCsvLine(line);
+  while (std::getline(in, line) && line.starts_with('#')) {
+  }
+  t.names = splitCsvLine(line);
   while (std::getline(in, line)) {
+    if (line.starts_with('#')) continue;
     std::vector<double> row;
     for (const std::string& cell : splitCsvLine(line)) row.push_back(std::atof(cell.c_str()));
     t.rows.push_back(std::move(row));

@@ -64,7 +64,7 @@ Slide runSlide(double gap) {
                                     p.getReal("coupling.lubrication_tangential_cutoff") * kCell};
   const dem::Mat12 r = dem::tangentialResistance(
       kMu, kA, std::numeric_limits<double>::infinity(), -Eigen::Vector3d::UnitZ(),
-      dem::tangentialLogFactor(lub, gap, kA));
+      dem::tangentialLogFactor(lub, gap, kA, true));
   s.subGrid = -r(0, 6) * kSpeed / (6 * std::numbers::pi * kMu * kA * kSpeed);
   return s;
 }

@@ -102,15 +102,26 @@ TEST(GapResistance, SymmetricDissipativeAndBlindToRigidMotion) {
 TEST(GapResistance, LogFactorStartsAtTheCutOffAndSaturates) {
   LubricationOptions o{1e-3, 1e-4, 0.01};
   const double rStar = 5e-4;  // h_min = 5e-6
-  EXPECT_EQ(tangentialLogFactor(o, 1e-4, rStar), 0);
-  EXPECT_EQ(tangentialLogFactor(o, 2e-4, rStar), 0);
-  EXPECT_NEAR(tangentialLogFactor(o, 2e-5, rStar), std::log(5.0), 1e-14);
-  EXPECT_NEAR(tangentialLogFactor(o, 1e-7, rStar), std::log(20.0), 1e-14);
-  EXPECT_NEAR(tangentialLogFactor(o, -1e-5, rStar), std::log(20.0), 1e-14);  // in contact
-  EXPECT_EQ(tangentialLogFactor(LubricationOptions{}, 1e-6, rStar), 0);
-  o.tangentialCutoff = 4e-5;  // its own cut-off
-  EXPECT_EQ(tangentialLogFactor(o, 5e-5, rStar), 0);
-  EXPECT_NEAR(tangentialLogFactor(o, 2e-5, rStar), std::log(2.0), 1e-14);
+  for (const bool wall : {true, false}) {
+    EXPECT_EQ(tangentialLogFactor(o, 1e-4, rStar, wall), 0);
+    EXPECT_EQ(tangentialLogFactor(o, 2e-4, rStar, wall), 0);
+    EXPECT_NEAR(tangentialLogFactor(o, 2e-5, rStar, wall), std::log(5.0), 1e-14);
+    EXPECT_NEAR(tangentialLogFactor(o, 1e-7, rStar, wall), std::log(20.0), 1e-14);
+    EXPECT_NEAR(tangentialLogFactor(o, -1e-5, rStar, wall), std::log(20.0), 1e-14);  // contact
+    EXPECT_EQ(tangentialLogFactor(LubricationOptions{}, 1e-6, rStar, wall), 0);
+  }
+  o.tangentialCutoff = 4e-5;  // its own cut-off, for walls and (unset) pairs
+  for (const bool wall : {true, false}) {
+    EXPECT_EQ(tangentialLogFactor(o, 5e-5, rStar, wall), 0);
+    EXPECT_NEAR(tangentialLogFactor(o, 2e-5, rStar, wall), std::log(2.0), 1e-14);
+  }
+  o.tangential = true;
+  EXPECT_DOUBLE_EQ(o.range(), 1e-4);
+  o.pairTangentialCutoff = 1.6e-4;  // between two bodies only
+  EXPECT_NEAR(tangentialLogFactor(o, 2e-5, rStar, false), std::log(8.0), 1e-14);
+  EXPECT_NEAR(tangentialLogFactor(o, 2e-5, rStar, true), std::log(2.0), 1e-14);
+  EXPECT_GT(tangentialLogFactor(o, 1.2e-4, rStar, false), 0);  // beyond the squeeze's cut-off
+  EXPECT_DOUBLE_EQ(o.range(), 1.6e-4);  // the links' search reaches it
 }
 
 }  // namespace
