@@ -80,7 +80,11 @@ void SeriesWriter::append(const FluidSolver& s, double dt, double cfl, double U,
                              double(st.pressureIterations), st.pressureResidual,
                              double(st.momentumIterations)};
   for (int f : wallFaces_) {
-    const Vec3d tau = s.wallShearStress(f);
+    // The traction the step's momentum balance carried into the wall. The end-of-step gradient
+    // (wallShearStress) also counts the forcing's pull on faces next to the wall where a body
+    // nearly touches it, which the wall never receives (docs/RHEOLOGY.md, "Plates against
+    // stresslets"); in a steady flow without bodies the two are the same.
+    const Vec3d tau = s.stepWallShearStress(f);
     for (int a = 0; a < 3; ++a)
       if (a != f / 2) row.push_back(tau[a]);
   }
