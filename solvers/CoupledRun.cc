@@ -63,7 +63,7 @@ void declareCoupledParameters(ParameterSet& p) {
                 "Coupled runs with coupling.lubrication: the cut-off gap h_c in fluid cells. 0.75 "
                 "(= coupling.gap_full_cells) is calibrated on a sphere settling onto a plane at 8 "
                 "cells/D: within 10 % of Brenner's exact drag from h = 1.5 a to 0.02 a; between "
-                "two spheres within 5 % of the exact resistance below 0.5 cells of gap "
+                "two spheres within 5.2 % of the exact resistance below 0.5 cells of gap "
                 "(docs/VALIDATION.md).");
   p.declareReal("coupling.gap_free_cells", 0.25, 0.0, 4.0, "cells",
                 "Coupled runs: faces closer than this to another solid surface are not forced; "
@@ -285,7 +285,9 @@ double coupledTimeStep(const CoupledRun& r, const Vec3d& maxVel) {
   // v t + a t^2 / 2 = reach, in the form without cancellation (also for a = 0).
   const double denominator = v + std::sqrt(v * v + 2 * a * reach);
   const double travel = denominator > 0 ? 2 * reach / denominator : 1e300;
-  return std::min({dt, travel, r.cc.relaxationFraction * r.coupled->minRelaxationTime()});
+  return stepBeforeEnd(
+      std::min({dt, travel, r.cc.relaxationFraction * r.coupled->minRelaxationTime()}),
+      r.tc.endTime - r.fluid->time());
 }
 
 /// The coupling's limits checked before anything is written: a light body is an input error

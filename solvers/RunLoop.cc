@@ -12,11 +12,15 @@ double chooseTimeStep(const FluidSolver& s, const TimeControl& tc, const Vec3d& 
   double dt = tc.dtFixed > 0 ? tc.dtFixed : s.stableTimeStep(tc.cfl, tc.diffusionMax, maxVel);
   dt = std::min({dt, tc.dtMax, remaining});
   if (!std::isfinite(dt)) dt = std::min(tc.dtMax, remaining);
+  return stepBeforeEnd(dt, remaining);
+}
+
+double stepBeforeEnd(double dt, double remaining) {
   // No sliver of a last step: where time.end is a step count off by round-off (0.004 s in steps
   // of 3.4722222e-6 s leaves 2.6e-11 s), that step's impulse over its dt made the forcing's
-  // load 2500 times too large in the last row of bodies.csv. The step before takes it instead.
-  if (remaining - dt < 1e-3 * dt) dt = remaining;
-  return dt;
+  // load 2500 times too large in the last row of bodies.csv. The last two steps share the time.
+  if (remaining <= dt) return remaining;
+  return remaining - dt < 1e-3 * dt ? 0.5 * remaining : dt;
 }
 
 double SteadyMonitor::update(const FluidSolver& s, double dt, double U) {

@@ -10,6 +10,11 @@ namespace hfdib {
 /// maxVel (FluidSolver::maxVelocity()), capped by time.dt_max and the time left to time.end.
 double chooseTimeStep(const FluidSolver& s, const TimeControl& tc, const Vec3d& maxVel);
 
+/// A step of at most dt that leaves no sliver before time.end: the remaining time when it is
+/// within dt, half of it when it exceeds dt by less than 0.1 % (never more than dt, so no
+/// stability limit is passed). Call it last, after every limit on dt.
+double stepBeforeEnd(double dt, double remaining);
+
 /// Steadiness max |u(n+1) - u(n)| h / (dt U^2), measured against the previous step's velocity.
 class SteadyMonitor {
  public:

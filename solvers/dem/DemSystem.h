@@ -65,8 +65,9 @@ struct DemOptions {
 };
 
 /// A near-contact: body a and body b (-1: wall `wall`; b's image at + shift), the unit normal
-/// from a to b, the point midway through the gap, and the damping c = dF/dv_n there (Lubrication.h), N s/m. The force
-/// on b is -c n n^T (v_b - v_a) at the point, no torque.
+/// from a to b, the point midway through the gap, and the squeeze's damping c = dF/dv_n there
+/// (Lubrication.h), N s/m: the force on b is -c n n^T (v_b - v_a) at the point, no torque.
+/// c = 0 where only the tangential terms act (their cut-off beyond the squeeze's; GapResistance.h).
 struct LubricationLink {
   int a = 0, b = -1, wall = -1;
   Vec3 shift = Vec3::Zero();  ///< b's periodic image at x_b + shift

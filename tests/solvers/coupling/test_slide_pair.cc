@@ -75,7 +75,8 @@ PairRun runPair(double xi, Motion motion) {
   p.readFile(source);
   const double zA = kMid - kA - 0.5 * xi * kA, zB = kMid + kA + 0.5 * xi * kA;
   // Sliding: the pair passes level at mid-run, so the centre distance grows by at most
-  // (U T / 2)^2 / (2 r) = 4e-4 a (2 % of the smallest gap at the ends, 0.3 % in the window).
+  // (U T / 2)^2 / (2 r) = 4e-4 a at the ends; in the window (3-4 ms) by 1e-4 to 4e-4 a, 0.4-1.6 %
+  // of the smallest gap (0.1-0.4 % at xi = 0.1), which moves the loads by 0.1-0.25 %.
   const bool slide = motion == Motion::Slide;
   const double shift = slide ? 0.25 * kSpeed * kEnd : 0.0;
   const double u = slide ? 0.5 * kSpeed : 0.0, w = slide ? 0.0 : kOmega;
@@ -159,9 +160,9 @@ TEST(SlidePair, SlidingAndCoRotatingAgainstTwoSphereResistance) {
     EXPECT_TRUE(check("corotate_pair_force", xi, c.resolvedA.fx, c.perLogA.fx,
                       -spinF * (e.yb12 - e.yb11), spinF));
     // Reciprocity of the resolved flow alone (Lorentz; exact in Stokes flow, independent of the
-    // table and of the fit): the sliding torque per U/2 equals the co-rotating force per Omega
-    // a... in the units above both are (Y12B - Y11B), with opposite signs. 2 %: the grid and the
-    // forcing are not exactly symmetric, Re = 0.005; measured within 0.3 %.
+    // table and of the fit): in the units above the sliding torque and the co-rotating force are
+    // both (Y12B - Y11B), with opposite signs. 2 %: the grid and the forcing are not exactly
+    // symmetric, Re = 0.005; measured within 0.3 %.
     const double torque = s.resolvedB.ty / slideT, force = -c.resolvedA.fx / spinF;
     fmt::print("reciprocity xi = {}: sliding torque {:.4f}, co-rotating force {:.4f}, ratio "
                "{:.4f}\n", xi, torque, force, torque / force);

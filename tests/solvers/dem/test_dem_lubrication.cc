@@ -97,5 +97,41 @@ TEST(Lubrication, NoForceBeyondCutoffAndPullsBack) {
   }
 }
 
+// The coupling's links (DemSystem::lubricationLinks): a gap beyond the squeeze's cut-off but
+// within the tangential terms' pair cut-off gets a link with no squeeze damping; the same gap
+// to a wall, whose tangential cut-off is shorter, gets none, nor does the pair with the
+// tangential terms off.
+TEST(Lubrication, TangentialOnlyLinkBeyondTheSqueezeCutoff) {
+  const ContactShape shape = testutil::sphereShape(kA, 16, kA / 8);
+  const double gap = 0.35 * kA;
+  for (const bool withWall : {false, true}) {
+    for (const bool tangential : {false, true}) {
+      DemOptions options;
+      options.gravity = Vec3::Zero();
+      DemSystem dem(options);
+      const int sh = dem.addShape(shape);
+      const int mat = dem.addMaterial(testutil::softMaterial(0.5));
+      const int a = dem.addBody(sh, mat, Vec3(0, 0, 0), Quat::Identity());
+      if (withWall)
+        dem.addWall({Wall::Kind::Plane, Vec3::UnitZ(), Vec3(0, 0, -kA - gap), {}, {}, mat});
+      else dem.addBody(sh, mat, Vec3(0, 0, 2 * kA + gap), Quat::Identity());
+      dem.step(dem.stableTimeStep());  // builds the samplers; at rest without gravity
+      LubricationOptions o{kMu, 0.25 * kA, 0.005, tangential, 0.2 * kA};
+      o.pairTangentialCutoff = 0.5 * kA;
+      const std::vector<LubricationLink> links = dem.lubricationLinks(o);
+      fmt::print("{} at gap {:.2f} a, tangential {}: {} link(s)\n", withWall ? "wall" : "pair",
+                 gap / kA, tangential, links.size());
+      if (tangential && !withWall) {
+        ASSERT_EQ(links.size(), 1u);
+        EXPECT_EQ(links[0].a, a);
+        EXPECT_EQ(links[0].damping, 0.0);
+        EXPECT_NEAR(links[0].gap, gap, 0.02 * kA);  // the level set's facets: ~h^2 / (6 a)
+      } else {
+        EXPECT_TRUE(links.empty());
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hfdib::dem
