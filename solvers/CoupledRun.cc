@@ -104,6 +104,16 @@ void declareCoupledParameters(ParameterSet& p) {
                 "two surfaces frees more of the gap than at a wall.");
 }
 
+dem::LubricationOptions lubricationOptions(const ParameterSet& p, double viscosity,
+                                           double voxelSize) {
+  dem::LubricationOptions o{viscosity, p.getReal("coupling.lubrication_cutoff") * voxelSize,
+                            p.getReal("coupling.lubrication_min_gap"),
+                            p.getBool("coupling.lubrication_tangential"),
+                            p.getReal("coupling.lubrication_tangential_cutoff") * voxelSize};
+  o.pairTangentialCutoff = p.getReal("coupling.lubrication_tangential_cutoff_pair") * voxelSize;
+  return o;
+}
+
 namespace {
 
 struct CouplingControl {
@@ -225,14 +235,10 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
   // Sub-grid lubrication: solved with the bodies' equations under the implicit update
   // (CoupledSystem::setLubrication), in the DEM's sub-steps under the explicit one.
   const bool implicit = p.getString("coupling.body_update") == "implicit";
-  dem::LubricationOptions lubrication;
-  if (p.getBool("coupling.lubrication"))
-    lubrication = {r.fc.density * r.fc.viscosity,
-                   p.getReal("coupling.lubrication_cutoff") * r.fc.voxelSize,
-                   p.getReal("coupling.lubrication_min_gap"),
-                   p.getBool("coupling.lubrication_tangential"),
-                   p.getReal("coupling.lubrication_tangential_cutoff") * r.fc.voxelSize,
-                   p.getReal("coupling.lubrication_tangential_cutoff_pair") * r.fc.voxelSize};
+  const dem::LubricationOptions lubrication =
+      p.getBool("coupling.lubrication")
+          ? lubricationOptions(p, r.fc.density * r.fc.viscosity, r.fc.voxelSize)
+          : dem::LubricationOptions{};
   if (lubrication.tangential && !implicit)
     throw InputError(fmt::format("{}coupling.lubrication_tangential = true needs "
                                  "coupling.body_update = \"implicit\" (the DEM's explicit "

@@ -11,6 +11,7 @@
 
 #include "engine/Parameters.h"
 #include "solvers/Simulation.h"
+#include "solvers/dem/Lubrication.h"
 
 namespace hfdib {
 
@@ -40,6 +41,12 @@ struct CoupledRunHooks {
 
 /// Declares the coupling.* keys.
 void declareCoupledParameters(ParameterSet& params);
+
+/// The sub-grid lubrication of the coupling.lubrication_* keys for a fluid of dynamic viscosity
+/// `viscosity` (Pa s) on cells of `voxelSize` (the cut-offs in cells become metres), whether or
+/// not coupling.lubrication is on: what a coupled run applies when it is.
+dem::LubricationOptions lubricationOptions(const ParameterSet& params, double viscosity,
+                                           double voxelSize);
 
 /// Runs a coupled case. Throws InputError (bad case: also a body lighter than the fluid, a fixed
 /// step above the coupling's stability limit, a body outside the fluid box), SimulationError

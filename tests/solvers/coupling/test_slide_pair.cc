@@ -107,22 +107,22 @@ PairRun runPair(double xi, Motion motion) {
   return r;
 }
 
-/// The log factor's value at gap xi a for the case's tangential cut-off between two bodies.
-double logFactorAt(double xi) {
+/// The case's sub-grid lubrication, with the tangential terms on (the bodies are prescribed, so
+/// the run itself applies none).
+dem::LubricationOptions caseLubrication() {
   ParameterSet p = makeParameterSet();
   p.readFile(std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/slide_pair.toml");
-  dem::LubricationOptions lub{kMu, p.getReal("coupling.lubrication_cutoff") * kCell,
-                              p.getReal("coupling.lubrication_min_gap"), true,
-                              p.getReal("coupling.lubrication_tangential_cutoff") * kCell};
-  lub.pairTangentialCutoff = p.getReal("coupling.lubrication_tangential_cutoff_pair") * kCell;
-  return dem::tangentialLogFactor(lub, xi * kA, 0.5 * kA, false);
+  dem::LubricationOptions lub = lubricationOptions(p, kMu, kCell);
+  lub.tangential = true;
+  return lub;
 }
 
 /// Prints and records one load: resolved + sub-grid against exact, and the cut-off (cells) at
 /// which the sum would equal exact.
-bool check(const std::string& name, double xi, double resolved, double perLog, double exact,
-           double scale) {
-  const double l = logFactorAt(xi), total = resolved + l * perLog;
+bool check(const dem::LubricationOptions& lub, const std::string& name, double xi,
+           double resolved, double perLog, double exact, double scale) {
+  const double l = dem::tangentialLogFactor(lub, xi * kA, 0.5 * kA, false);
+  const double total = resolved + l * perLog;
   const double fitCutoff = xi * kA / kCell * std::exp((exact - resolved) / perLog);
   fmt::print("{} xi = {:.3f} ({:.2f} cells): resolved {:.4f} + sub-grid {:.4f} = {:.4f}, exact "
              "{:.4f}, ratio {:.4f} (resolved alone {:.4f}); exact-fit cut-off {:.3f} cells\n",
@@ -142,22 +142,23 @@ bool check(const std::string& name, double xi, double resolved, double perLog, d
 }
 
 TEST(SlidePair, SlidingAndCoRotatingAgainstTwoSphereResistance) {
+  const dem::LubricationOptions lub = caseLubrication();
   for (const double xi : {0.1, 0.05, 0.025}) {
     const Exact e = exactAt(xi);
     const PairRun s = runPair(xi, Motion::Slide), c = runPair(xi, Motion::CoRotate);
     // Sliding, units 6 pi mu a U/2 and 4 pi mu a^2 U/2.
     const double slideF = 6 * kPi * kMu * kA * 0.5 * kSpeed;
     const double slideT = 4 * kPi * kMu * kA * kA * 0.5 * kSpeed;
-    EXPECT_TRUE(check("slide_pair_force", xi, s.resolvedB.fx, s.perLogB.fx,
+    EXPECT_TRUE(check(lub, "slide_pair_force", xi, s.resolvedB.fx, s.perLogB.fx,
                       -slideF * (e.ya11 - e.ya12), slideF));
-    EXPECT_TRUE(check("slide_pair_torque", xi, s.resolvedB.ty, s.perLogB.ty,
+    EXPECT_TRUE(check(lub, "slide_pair_torque", xi, s.resolvedB.ty, s.perLogB.ty,
                       slideT * (e.yb12 - e.yb11), slideT));
     // Co-rotating, units 8 pi mu a^3 Omega and 4 pi mu a^2 Omega.
     const double spinT = 8 * kPi * kMu * kA * kA * kA * kOmega;
     const double spinF = 4 * kPi * kMu * kA * kA * kOmega;
-    EXPECT_TRUE(check("corotate_pair_torque", xi, c.resolvedA.ty, c.perLogA.ty,
+    EXPECT_TRUE(check(lub, "corotate_pair_torque", xi, c.resolvedA.ty, c.perLogA.ty,
                       -spinT * (e.yc11 + e.yc12), spinT));
-    EXPECT_TRUE(check("corotate_pair_force", xi, c.resolvedA.fx, c.perLogA.fx,
+    EXPECT_TRUE(check(lub, "corotate_pair_force", xi, c.resolvedA.fx, c.perLogA.fx,
                       -spinF * (e.yb12 - e.yb11), spinF));
     // Reciprocity of the resolved flow alone (Lorentz; exact in Stokes flow, independent of the
     // table and of the fit): in the units above the sliding torque and the co-rotating force are

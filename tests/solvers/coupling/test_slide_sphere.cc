@@ -59,9 +59,8 @@ Slide runSlide(double gap) {
   Slide s;
   s.resolved = n > 0 ? sum / n / (6 * std::numbers::pi * kMu * kA * kSpeed) : 0;
   // The sub-grid force the implicit update would add: -R (0, 0, U_wall, 0), the sphere at rest.
-  const dem::LubricationOptions lub{kMu, p.getReal("coupling.lubrication_cutoff") * kCell,
-                                    p.getReal("coupling.lubrication_min_gap"), true,
-                                    p.getReal("coupling.lubrication_tangential_cutoff") * kCell};
+  dem::LubricationOptions lub = lubricationOptions(p, kMu, kCell);
+  lub.tangential = true;
   const dem::Mat12 r = dem::tangentialResistance(
       kMu, kA, std::numeric_limits<double>::infinity(), -Eigen::Vector3d::UnitZ(),
       dem::tangentialLogFactor(lub, gap, kA, true));

@@ -59,10 +59,7 @@ void runPair(const char* name, double shift) {
         fmt::format("body.b.position=[0.002, 0.002, {}]", zB),
         std::string("time.end=0.0091"), std::string("output.progress_every=100000")})
     p.applyOverride(o);
-  dem::LubricationOptions lub;
-  lub.viscosity = kMu;
-  lub.cutoff = p.getReal("coupling.lubrication_cutoff") * kCell;
-  lub.minGap = p.getReal("coupling.lubrication_min_gap");
+  const dem::LubricationOptions lub = lubricationOptions(p, kMu, kCell);
   RunOptions options;
   options.caseSource = source;
   options.outputDir = test::validationDir(name);
