@@ -3,6 +3,7 @@
 // following the sphere (solvers/amr/SettlingSphereCase). One run per command line:
 //   bench_amr_settling CPD LEVELS BAND BUFFER [OUT.csv] [TRAJECTORY.csv]
 // (HFDIB_SETTLE_CASE = E1..E4 picks another case, default E4; HFDIB_SETTLE_END the end time;
+// HFDIB_SETTLE_FORCING = volume (default) or interpolated;
 // HFDIB_SETTLE_BOX = "X,Y,Z" (m) another box, the sphere released at its centre line 32.5 mm
 // below the lid, as in the experiment)
 // prints one table row and appends it to OUT.csv (default amr_settling.csv);
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   const std::string out = argc > 5 ? argv[5] : "amr_settling.csv";
   if (argc > 6) c.trajectoryCsv = argv[6];
   if (const char* e = std::getenv("HFDIB_SETTLE_END")) c.endTime = std::atof(e);
+  if (const char* e = std::getenv("HFDIB_SETTLE_FORCING")) c.forcing = e;
   if (const char* e = std::getenv("HFDIB_SETTLE_BOX")) {
     if (std::sscanf(e, "%lf,%lf,%lf", &c.box[0], &c.box[1], &c.box[2]) != 3) {
       std::fprintf(stderr, "HFDIB_SETTLE_BOX=%s: expected X,Y,Z in metres\n", e);

@@ -46,6 +46,21 @@ struct CompositeFluidSettings {
   int maxIterations = 300;
 };
 
+/// One leaf of a body's direct forcing (CompositeFluid::setForcing): u* <- u* + w (t - u*).
+struct ForcedLeaf {
+  int64_t leaf = -1;
+  double weight = 0;       ///< w in (0, 1]
+  Vec3d target{0, 0, 0};   ///< t, where the leaf has no probe
+  /// With a probe, t is the quadratic along the outward normal through the body's velocity
+  /// `surface` at x_s = x - phi n (s = 0) and the predictor's velocity at x_s + 1.5 h n and
+  /// x_s + 2.5 h n (h the finest spacing): the no-slip condition at the surface itself, as the
+  /// uniform solver's ForcingMode::Interpolated does for faces outside the surface.
+  bool probe = false;
+  double phi = 0;          ///< signed distance of the leaf centre from the surface (> 0), m
+  Vec3d normal{0, 0, 0};   ///< outward unit normal
+  Vec3d surface{0, 0, 0};  ///< the body's velocity at x_s, m/s
+};
+
 class CompositeFluid {
  public:
   CompositeFluid(std::shared_ptr<const CompositeGrid> grid, CompositeFluidSettings settings);
@@ -69,6 +84,9 @@ class CompositeFluid {
   /// leaves (m^4/s^2): minus the bodies' load.
   void setForcing(std::vector<int64_t> leaves, std::vector<double> lambda,
                   std::vector<Vec3d> target);
+  /// The general form: each leaf with its own weight and target or probe (ForcedLeaf). The
+  /// carried source is s' = w (s + w (t - u*) / dt).
+  void setForcing(std::vector<ForcedLeaf> leaves);
   const Vec3d& forcingRate() const { return forcingRate_; }
   /// The same per forced leaf, in the order given to setForcing (V (s + lambda (U - u*) / dt)):
   /// for a moving body's torque. It leaves out the carried source of leaves no longer forced
@@ -133,9 +151,13 @@ class CompositeFluid {
   double operatorDt_ = 0;   // dt of the current viscous operator
   std::array<std::vector<double>, 3> u_, nPrev_;
   std::vector<double> uf_, p_;
-  std::vector<int64_t> forcedLeaves_;
-  std::vector<double> forcedLambda_;
-  std::vector<Vec3d> forcedTarget_;
+  /// The predictor's velocity at x (trilinear over the finest cells' centres, each taking the
+  /// value of the leaf that holds it; corners outside the box are left out).
+  Vec3d sample(const std::array<std::vector<double>, 3>& u, const Vec3d& x) const;
+  /// The target of a forced leaf from the predictor u* (its probe, if it has one).
+  Vec3d forcingTarget(const ForcedLeaf& f, const std::array<std::vector<double>, 3>& uStar) const;
+
+  std::vector<ForcedLeaf> forced_;
   std::vector<Vec3d> forcedRate_;
   std::array<std::vector<double>, 3> carry_;  // s per leaf (m/s^2), non-zero on carriedLeaves_
   std::vector<int64_t> carriedLeaves_;

@@ -51,7 +51,7 @@ AmrHierarchy::Criterion sphereBandCriterion(const Vec3d& centre, double radius,
 }
 
 SphereForcing sphereForcing(const AmrHierarchy& h, const Vec3d& centre, double radius,
-                            const Vec3d& velocity, const Vec3d& spin) {
+                            const Vec3d& velocity, const Vec3d& spin, SphereForcingMode mode) {
   const double h0 = h.voxelSize(0);
   // The finest cells whose centres can lie within half a diagonal of a finest cell of the
   // surface; coarser leaves reach further, so their own distance test follows below.
@@ -83,11 +83,31 @@ SphereForcing sphereForcing(const AmrHierarchy& h, const Vec3d& centre, double r
               leaf.level, leaf.cell[0], leaf.cell[1], leaf.cell[2], centre[0], centre[1],
               centre[2]));
         const double lambda = coupling::sphereCellFraction(re, d, radius, s);
-        if (lambda == 0) continue;
+        const double phi = d - radius, reach = 0.5 * std::sqrt(3.0) * s;
+        ForcedLeaf fl;
+        fl.leaf = c;
+        Vec3d arm = r;
+        if (mode == SphereForcingMode::Volume || phi <= 0) {
+          if (lambda == 0) continue;
+          fl.weight = mode == SphereForcingMode::Volume ? lambda : 1.0;
+          const Vec3d wr = cross(spin, r);
+          fl.target = {velocity[0] + wr[0], velocity[1] + wr[1], velocity[2] + wr[2]};
+        } else {
+          if (phi >= reach) continue;
+          fl.weight = 1;
+          fl.probe = true;
+          fl.phi = phi;
+          for (int a = 0; a < 3; ++a) {
+            fl.normal[a] = r[a] / d;
+            arm[a] = r[a] - phi * fl.normal[a];  // the surface point
+          }
+          const Vec3d wr = cross(spin, arm);
+          fl.surface = {velocity[0] + wr[0], velocity[1] + wr[1], velocity[2] + wr[2]};
+        }
         f.leaves.push_back(c);
         f.lambda.push_back(lambda);
-        const Vec3d wr = cross(spin, r);
-        f.target.push_back({velocity[0] + wr[0], velocity[1] + wr[1], velocity[2] + wr[2]});
+        f.forced.push_back(fl);
+        f.arm.push_back(arm);
       }
   return f;
 }
@@ -103,11 +123,11 @@ MovingSphere::MovingSphere(Vec3d centre, double radius, double particleDensity,
 }
 
 size_t MovingSphere::applyForcing(CompositeFluid& fluid) {
-  forcing_ = sphereForcing(fluid.grid().hierarchy(), x_, r_, u_, w_);
+  forcing_ = sphereForcing(fluid.grid().hierarchy(), x_, r_, u_, w_, mode_);
   forcingCentre_ = x_;
   if (!started_) insideMomentum(fluid, forcing_, x_, inside_, insideL_);
   started_ = true;
-  fluid.setForcing(forcing_.leaves, forcing_.lambda, forcing_.target);
+  fluid.setForcing(forcing_.forced);
   return forcing_.leaves.size();
 }
 
@@ -146,7 +166,6 @@ void MovingSphere::keepInside(const Vec3d& p, const Vec3d& l) {
 
 void MovingSphere::advance(const CompositeFluid& fluid, double dt) {
   constexpr double kPi = 3.14159265358979323846;
-  const auto& h = fluid.grid().hierarchy();
   const auto& f = fluid.forcingPerLeaf();
   if (f.size() != forcing_.leaves.size())
     throw SimulationError(fmt::format(
@@ -154,13 +173,11 @@ void MovingSphere::advance(const CompositeFluid& fluid, double dt) {
         "the fluid step of applyForcing())",
         f.size(), forcing_.leaves.size()));
   // The force from the total (the carried source of leaves just left included), the torque
-  // from the forced leaves.
+  // from the forced leaves with their arms (the surface point for a probed leaf).
   const Vec3d sumF = fluid.forcingRate();
   Vec3d sumT{0, 0, 0};
   for (size_t k = 0; k < f.size(); ++k) {
-    const auto x = h.centre(size_t(forcing_.leaves[k]));
-    const Vec3d rxf = cross(
-        {x[0] - forcingCentre_[0], x[1] - forcingCentre_[1], x[2] - forcingCentre_[2]}, f[k]);
+    const Vec3d rxf = cross(forcing_.arm[k], f[k]);
     for (int a = 0; a < 3; ++a) sumT[a] += rxf[a];
   }
   Vec3d p, l;

@@ -28,15 +28,35 @@
 
 #include "engine/AmrHierarchy.h"
 #include "engine/Parameters.h"
+#include "solvers/amr/CompositeFluid.h"
 
 namespace hfdib {
 
-class CompositeFluid;
+/// How a sphere forces the leaves near its surface (docs/ADAPTIVE.md, "Moving bodies": measured
+/// against Hasimoto's array drag, Lamb's torque and ten Cate's settling spheres).
+enum class SphereForcingMode {
+  /// Every leaf with lambda > 0 towards the rigid velocity at its centre, with weight lambda.
+  /// With the carried source its fixed point slips on the partial leaves by dt (1 - lambda) F /
+  /// lambda: the drag and the torque fall with dt (at 8 cells/D: array drag -10 / -16 % at
+  /// nu dt / h^2 = 0.25 / 0.69, torque -17 % at 0.25). Default: the settling spheres were
+  /// validated with it.
+  Volume,
+  /// Leaves with their centre inside: the rigid velocity. Level-0 leaves with their centre
+  /// outside within half a diagonal (0 < phi < sqrt(3)/2 h): the probe target of ForcedLeaf (no
+  /// slip at the surface itself, the uniform solver's ForcingMode::Interpolated on leaf
+  /// centres), with the surface point as the torque arm. Every forced leaf has weight 1, so the
+  /// carried source's fixed point meets the target exactly and does not depend on dt (array
+  /// drag +3.8 / +3.3 %, torque -0.9 / -1.1 % from nu dt / h^2 = 0.25 to 2). The uniform solver's
+  /// ramp of the weight outside (1 - phi / (sqrt(3)/2 h)) was measured here too and slips like
+  /// the volume forcing (torque -7.6 / -13.9 %); it is not kept.
+  Interpolated,
+};
 
 struct SphereForcing {
   std::vector<int64_t> leaves;
-  std::vector<double> lambda;
-  std::vector<Vec3d> target;
+  std::vector<double> lambda;     ///< solid fraction (the inside momentum's weight)
+  std::vector<ForcedLeaf> forced;  ///< weight, target or probe, per leaf
+  std::vector<Vec3d> arm;          ///< torque arm from the centre, m
 };
 
 /// The refinement criterion of a band of `band` metres on both sides of a sphere's surface
@@ -47,7 +67,8 @@ AmrHierarchy::Criterion sphereBandCriterion(const Vec3d& centre, double radius,
 /// The forcing of a sphere (centre, radius) moving with (velocity, spin) on the leaves of h.
 /// Throws SimulationError when a leaf of level > 0 is cut by the surface.
 SphereForcing sphereForcing(const AmrHierarchy& h, const Vec3d& centre, double radius,
-                            const Vec3d& velocity, const Vec3d& spin);
+                            const Vec3d& velocity, const Vec3d& spin,
+                            SphereForcingMode mode = SphereForcingMode::Volume);
 
 class MovingSphere {
  public:
@@ -73,6 +94,8 @@ class MovingSphere {
     prescribed_ = true;
   }
 
+  void setForcingMode(SphereForcingMode mode) { mode_ = mode; }
+
   const Vec3d& centre() const { return x_; }
   const Vec3d& velocity() const { return u_; }
   const Vec3d& spin() const { return w_; }
@@ -93,6 +116,7 @@ class MovingSphere {
   Vec3d force_{0, 0, 0}, torque_{0, 0, 0};
   bool started_ = false;  // I and L exist
   bool prescribed_ = false;
+  SphereForcingMode mode_ = SphereForcingMode::Volume;
 };
 
 }  // namespace hfdib

@@ -78,6 +78,11 @@ SettlingSphereResult runSettlingSphere(const SettlingSphereCase& c) {
                                  c.bandCells, c.bufferCells));
   const double r = 0.5 * c.diameter;
   MovingSphere sphere(c.release, r, c.particleDensity, c.fluidDensity, {0, 0, -c.gravity});
+  if (c.forcing != "volume" && c.forcing != "interpolated")
+    throw InputError(fmt::format("settling sphere: forcing \"{}\" (allowed: volume, interpolated)",
+                                 c.forcing));
+  sphere.setForcingMode(c.forcing == "volume" ? SphereForcingMode::Volume
+                                              : SphereForcingMode::Interpolated);
   Vec3d regridAt = c.release;
   auto fluid = fluidAround(c, s, regridAt);
   fluid->projectInitial();

@@ -34,6 +34,8 @@ struct SettlingSphereCase {
   double referenceSpeed = 0.128; ///< m/s, the expected settling speed
   double endTime = 3;            ///< s
   std::string advection = "van_leer";
+  /// "volume" or "interpolated" (SphereForcingMode).
+  std::string forcing = "volume";
   std::string trajectoryCsv;     ///< t, z, w per step when not empty
 };
 

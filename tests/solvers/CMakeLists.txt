@@ -81,7 +81,7 @@ hfdib_add_test(NAME amr_adaptive_sphere LABEL long TIMEOUT 7200 FILTER "Adaptive
   SOURCES amr/test_adaptive_sphere.cc LIBS hfdib_solvers)
 hfdib_add_test(NAME amr_moving_sphere LABEL unit FILTER "MovingSphere.Indicator*:MovingSphere.Refuses*"
   SOURCES amr/test_moving_sphere.cc LIBS hfdib_solvers)
-hfdib_add_test(NAME amr_moving_sphere LABEL validation TIMEOUT 600 FILTER "AdaptiveSettling.E*At6*:MovingSphere.Spinning*"
+hfdib_add_test(NAME amr_moving_sphere LABEL validation TIMEOUT 600 FILTER "AdaptiveSettling.E*At6*:MovingSphere.Spinning*:MovingSphere.StokesArray*"
   SOURCES amr/test_moving_sphere.cc LIBS hfdib_solvers)
 hfdib_add_test(NAME amr_moving_sphere LABEL long TIMEOUT 7200 FILTER "AdaptiveSettling.E4At12*"
   SOURCES amr/test_moving_sphere.cc LIBS hfdib_solvers)

@@ -63,15 +63,14 @@ TEST(MovingSphere, RefusesASurfaceOnCoarseLeaves) {
   EXPECT_THROW(MovingSphere({0.5, 0.5, 0.5}, r, 900, 1000, {0, 0, -9.81}), InputError);
 }
 
+namespace {
+
 // The torque: a sphere spun at a fixed rate at the centre of a closed box of fluid at rest, at
 // rotational Reynolds number Omega R^2 / nu = 0.1, against the Stokes torque 8 pi mu R^3 Omega
-// (Lamb; the walls at 7 D add (R / L)^3 ~ 0.3 %, the O(Re^2) inertia less). Measured at 8 cells/D
-// (3 levels, band 4): -16.6 / -28.8 / -35.0 % at nu dt / h^2 = 0.25 / 1 / 2 (docs/VALIDATION.md).
-// The volume forcing with the carried source slips on the partial leaves by dt (1 - lambda) F /
-// lambda at its fixed point, so the torque depends on dt; the 3 % is NOT met for the
-// torque. This test guards that figure (sign, steadiness, and no worse than 20 % at
-// nu dt / h^2 = 0.25) until an interpolated forcing (the uniform solver's) replaces it.
-TEST(MovingSphere, SpinningSphereStokesTorque) {
+// (Lamb; the walls at 7 D add (R / L)^3 ~ 0.3 %, the O(Re^2) inertia less), 8 cells/D, 3 levels,
+// band 4. Returns the relative error of the last step's torque; HFDIB_SPIN_K overrides
+// nu dt / h^2.
+double spinningTorqueError(SphereForcingMode mode, double diffusionNumber) {
   const double D = 0.015, R = 0.5 * D, L = 0.1, nu = 3.85e-4, rho = 970;
   const double omega = 0.1 * nu / (R * R);
   const int cpd = 8, n = 56;  // h = D / 8, the box 56 h = 0.105 m
@@ -87,10 +86,12 @@ TEST(MovingSphere, SpinningSphereStokesTorque) {
   CompositeFluid fluid(std::make_shared<CompositeGrid>(hier, walls), s);
   fluid.projectInitial();
   MovingSphere sphere(x, R, 2 * rho, rho, {0, 0, 0});
+  sphere.setForcingMode(mode);
   sphere.prescribe({0, 0, 0}, {0, 0, omega});
   // The rotlet decays as 1/r^2: the torque settles within some tens of R^2 / nu (2 s = 14 R^2 /
-  // nu; it moves by 4e-4 of itself over the last quarter). HFDIB_SPIN_K sets nu dt / h^2.
-  const double dt = (std::getenv("HFDIB_SPIN_K") ? std::atof(std::getenv("HFDIB_SPIN_K")) : 0.25) * h * h / nu;
+  // nu; it moves by 4e-4 of itself over the last quarter).
+  if (const char* k = std::getenv("HFDIB_SPIN_K")) diffusionNumber = std::atof(k);
+  const double dt = diffusionNumber * h * h / nu;
   const int steps = int(2.0 / dt);
   double last = 0;
   for (int k = 0; k < steps; ++k) {
@@ -98,17 +99,95 @@ TEST(MovingSphere, SpinningSphereStokesTorque) {
     fluid.step(dt);
     sphere.advance(fluid, dt);
     last = sphere.torque()[2];
-    if (std::getenv("HFDIB_SPIN_K") && k % (steps / 8) == 0) std::printf("  t %.3f torque %.5e\n", fluid.time(), last);
   }
   const double stokes = -8 * kPi * rho * nu * R * R * R * omega * (1 + std::pow(R / (0.5 * L), 3));
   const double err = last / stokes - 1;
-  std::printf("spinning sphere, Re_rot 0.1, %d cells/D, %d steps: torque %.5e N m against Stokes "
-              "%.5e (%+.2f %%); force %.1e N\n",
-              cpd, steps, last, stokes, 100 * err, std::abs(sphere.force()[0]) + std::abs(sphere.force()[1]));
-  EXPECT_LT(std::abs(err), 0.20);
+  std::printf("spinning sphere, %s forcing, Re_rot 0.1, %d cells/D, nu dt / h^2 %.2f, %d steps: "
+              "torque %.5e N m against Stokes %.5e (%+.2f %%); force %.1e N\n",
+              mode == SphereForcingMode::Volume ? "volume" : "interpolated", cpd, diffusionNumber,
+              steps, last, stokes, 100 * err,
+              std::abs(sphere.force()[0]) + std::abs(sphere.force()[1]));
   EXPECT_LT(last, 0);  // it resists the spin
+  return err;
+}
+
+}  // namespace
+
+// The volume forcing (the settling cases' default): -16.6 / -28.8 / -35.0 % at nu dt / h^2 =
+// 0.25 / 1 / 2 (docs/VALIDATION.md). With the carried source its fixed point slips on the
+// partial leaves by dt (1 - lambda) F / lambda, so the torque falls with dt. This test guards the
+// figure (no worse than 20 % at 0.25); the interpolated forcing below meets the 3 %.
+TEST(MovingSphere, SpinningSphereStokesTorque) {
+  const double err = spinningTorqueError(SphereForcingMode::Volume, 0.25);
+  EXPECT_LT(std::abs(err), 0.20);
   test::recordValidation("amr_spinning_sphere_8cpd", "torque_rel_error_vs_stokes", err, 0, 0.20,
                          "1", std::abs(err) < 0.20);
+}
+
+// The interpolated forcing (no slip at the surface, weight 1 on every forced leaf): -0.87 /
+// -1.03 / -1.07 % at nu dt / h^2 = 0.25 / 1 / 2, so its fixed point does not depend on dt. Run at
+// 1 (219 steps); the torque tolerance, 3 %.
+TEST(MovingSphere, SpinningSphereStokesTorqueInterpolated) {
+  const double err = spinningTorqueError(SphereForcingMode::Interpolated, 1.0);
+  EXPECT_LT(std::abs(err), 0.03);
+  test::recordValidation("amr_spinning_sphere_8cpd_interpolated", "torque_rel_error_vs_stokes",
+                         err, 0, 0.03, "1", std::abs(err) < 0.03);
+}
+
+// Stokes flow through a simple cubic array of fixed spheres on the composite grid (one sphere in
+// a triply periodic box of 3 D, driven by a body force g): K = F / (6 pi mu a U) against Hasimoto
+// (1959) as extended by Sangani & Acrivos (1982), the uniform solver's reference
+// (test_periodic_array.cc), U the superficial velocity. 8 cells/D, 3 levels, band 4,
+// nu dt / h^2 = 0.5. Measured (docs/VALIDATION.md): interpolated +9.8 / +3.5 / +2.0 % at 6 / 8 /
+// 12 cells/D (the same within 0.05 % on one level); volume -11.4 / -14.2 / -9.0 %. 5 % bounds the
+// interpolated forcing at 8 cells/D (its excess falls with resolution).
+TEST(MovingSphere, StokesArrayDragOnTheCompositeGrid) {
+  const double D = 1, R = 0.5, nu = 1, g = 1e-3, cpd = 8;
+  const int n = 24;  // 3 D
+  const double h = D / cpd, L = n * h;
+  const Vec3d x{0.5 * L, 0.5 * L, 0.5 * L};
+  auto hier = AmrHierarchy::build({n, n, n}, {true, true, true}, h, 3,
+                                  sphereBandCriterion(x, R, h, 4 * h));
+  CompositeFluidSettings s;
+  std::array<BoundaryType, 6> t;
+  for (int f = 0; f < 6; ++f) s.faces[f].type = t[f] = BoundaryType::Periodic;
+  s.viscosity = nu;
+  s.bodyForce = {g, 0, 0};
+  s.pressureTolerance = s.momentumTolerance = 1e-9;
+  CompositeFluid fluid(std::make_shared<CompositeGrid>(hier, t), s);
+  const double c = 4.0 / 3.0 * kPi * R * R * R / (L * L * L), cr = std::cbrt(c);
+  const double kRef = 1 / (1 - 1.7601 * cr + c - 1.5593 * c * c + 3.9799 * std::pow(cr, 8) -
+                           3.0734 * std::pow(cr, 10));
+  // Start from the reference's superficial velocity; 1.5 L^2 / nu is > 5 relaxation times of
+  // the mean flow (test_periodic_array.cc).
+  for (size_t k = 0; k < hier->leafCount(); ++k)
+    fluid.velocity()[0][k] = g * L * L * L / (6 * kPi * nu * R * kRef);
+  fluid.projectInitial();
+  MovingSphere sphere(x, R, 2, 1, {0, 0, 0});
+  sphere.setForcingMode(SphereForcingMode::Interpolated);
+  sphere.prescribe({0, 0, 0}, {0, 0, 0});
+  const double dt = 0.5 * h * h / nu;
+  const int steps = int(1.5 * L * L / nu / dt);
+  for (int k = 0; k < steps; ++k) {
+    sphere.applyForcing(fluid);
+    fluid.step(dt);
+    sphere.advance(fluid, dt);
+  }
+  const auto& vol = fluid.grid().volumes();
+  double flux = 0;
+  for (size_t i = 0; i < vol.size(); ++i) flux += vol[i] * fluid.velocity()[0][i];
+  const double U = flux / (L * L * L), F = g * L * L * L;  // rho = 1
+  const double k = F / (6 * kPi * nu * R * U), err = k / kRef - 1;
+  const double forceRatio = sphere.force()[0] / F;
+  std::printf("composite Stokes array, interpolated forcing, L = 3 D, 8 cells/D, 3 levels: K "
+              "%.4f (Hasimoto %.4f, %+.2f %%), load / (rho g L^3) %.6f, %d steps, %zu leaves\n",
+              k, kRef, 100 * err, forceRatio, steps, hier->leafCount());
+  // The momentum exchange carries the whole body force at steady state (1e-3, as the uniform
+  // solver's test).
+  EXPECT_NEAR(forceRatio, 1.0, 1e-3);
+  EXPECT_LT(std::abs(err), 0.05);
+  test::recordValidation("amr_stokes_array_8cpd_interpolated", "drag_K_rel_error", err, 0, 0.05,
+                         "1", std::abs(err) < 0.05);
 }
 
 namespace {
