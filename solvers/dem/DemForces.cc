@@ -278,8 +278,9 @@ void DemSystem::computeForces(double dt) {
   if (colloids_) addColloidForces();  // DemColloid.cc
 }
 
-std::vector<LubricationLink> DemSystem::lubricationLinks(const LubricationOptions& options) const {
+std::vector<LubricationLink> DemSystem::lubricationLinks(const LubricationOptions& options) {
   if (!options.enabled()) return {};
+  if (!finalized_) finalize();  // the level-set samplers of shapes and walls
   const NarrowPhaseOptions npo = narrowPhaseOptions(options.range());
   // Its own Verlet list: a wider margin than the contacts' would rebuild theirs every call.
   const std::vector<WorkItem> items = gatherWork(npo.margin, impl_->lubricationPairs);

@@ -112,8 +112,9 @@ class DemSystem {
   const LubricationOptions& lubrication() const { return lubrication_; }
   /// The near-contacts across which lubrication `options` acts at the current poses (the
   /// contacts' broad and narrow phases): for a coupled solver that integrates the lubrication
-  /// with the fluid (CoupledSystem) instead of in the DEM's sub-steps.
-  std::vector<LubricationLink> lubricationLinks(const LubricationOptions& options) const;
+  /// with the fluid (CoupledSystem) instead of in the DEM's sub-steps. Finalizes the system
+  /// first if bodies, shapes or walls changed (as step() does).
+  std::vector<LubricationLink> lubricationLinks(const LubricationOptions& options);
   const ColloidModel* colloids() const { return colloids_.get(); }
   const ColloidStatistics& colloidStatistics() const { return colloidStats_; }
   /// Rebuilds of the contact broad phase so far (its Verlet list; once per step with skin 0).

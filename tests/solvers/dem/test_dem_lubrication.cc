@@ -115,7 +115,7 @@ TEST(Lubrication, TangentialOnlyLinkBeyondTheSqueezeCutoff) {
       if (withWall)
         dem.addWall({Wall::Kind::Plane, Vec3::UnitZ(), Vec3(0, 0, -kA - gap), {}, {}, mat});
       else dem.addBody(sh, mat, Vec3(0, 0, 2 * kA + gap), Quat::Identity());
-      dem.step(dem.stableTimeStep());  // builds the samplers; at rest without gravity
+      // No step first: lubricationLinks finalizes the system itself (it used to need a step).
       LubricationOptions o{kMu, 0.25 * kA, 0.005, tangential, 0.2 * kA};
       o.pairTangentialCutoff = 0.5 * kA;
       const std::vector<LubricationLink> links = dem.lubricationLinks(o);
