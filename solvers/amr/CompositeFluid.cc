@@ -241,12 +241,16 @@ void CompositeFluid::advection(std::array<std::vector<double>, 3>& n) const {
 }
 
 void CompositeFluid::buildViscous(double dt) {
-  if (momentumSolver_ && dt == operatorDt_) return;
+  if ((momentumSolver_ || momentum_.rows() > 0) && dt == operatorDt_) return;
   const auto& vol = grid_->volumes();
   CompositeGrid::Matrix m = viscous_ * (0.5 * s_.viscosity);
   for (size_t c = 0; c < vol.size(); ++c) m.coeffRef(Eigen::Index(c), Eigen::Index(c)) += vol[c] / dt;
   m.makeCompressed();
   operatorDt_ = dt;
+  if (!s_.momentumMultigrid) {
+    momentum_ = std::move(m);
+    return;
+  }
   // The multigrid (Galerkin products, CHOLMOD) is rebuilt only when dt has moved by more than
   // 20 % since it was built; in between it preconditions the current operator (setOperator).
   if (momentumSolver_ && std::abs(dt / momentumDt_ - 1) < 0.2) {
@@ -509,7 +513,10 @@ void CompositeFluid::step(double dt) {
                vol[c] * (g - gc[a][c] - nab + carry_[a][c]);
     });
     uStar[a] = u_[a];
-    const auto st = momentumSolver_->solve(rhs, uStar[a], s_.momentumTolerance, s_.maxIterations);
+    const auto st = momentum_.rows() > 0
+                        ? jacobiConjugateGradients(momentum_, rhs, uStar[a], s_.momentumTolerance,
+                                                   s_.maxIterations)
+                        : momentumSolver_->solve(rhs, uStar[a], s_.momentumTolerance, s_.maxIterations);
     if (!st.converged)
       throw SimulationError(fmt::format(
           "composite fluid: the viscous solve of component {} did not converge in {} iterations "

@@ -12,7 +12,8 @@
 //  2. Crank-Nicolson viscous predictor with the flux-form operator A_v (the pressure operator's
 //     faces, with walls and inlets as Dirichlet faces half a cell away and outlets as Neumann):
 //     (V/dt + nu A_v/2) u* = (V/dt - nu A_v/2) u^n + nu b_wall - V (AB2 N) + V (g - G_c p^n),
-//     symmetric positive definite, solved by MGPCG over the levels (CompositeMultigrid).
+//     symmetric positive definite, solved by Jacobi-preconditioned CG (or MGPCG over the levels,
+//     CompositeFluidSettings::momentumMultigrid).
 //  3. u_f* = I(u* + dt G_c p^n) - dt G_f p^n (I: face interpolation; inlets and walls take their
 //     given normal velocity), A phi = -D u_f* / dt, u_f = u_f* - dt G_f phi,
 //     u^(n+1)_c = u*_c - dt G_c phi, p^(n+1) = p^n + phi (incremental pressure).
@@ -41,6 +42,11 @@ struct CompositeFluidSettings {
   /// solver's ImmersedBoundary::addSource): without it the implicit viscous solve lets the body's
   /// velocity relax towards the fluid's during the step, a slip that grows with nu dt / h^2.
   bool carryForcing = true;
+  /// The viscous predictor's solver: conjugate gradients with the diagonal preconditioner
+  /// (false, the default: the operator V / dt + nu A / 2 is diagonally dominant, and this is
+  /// 14-28 % less CPU per run than the multigrid at nu dt / h^2 = 0.15-2, docs/BENCHMARKS.md) or
+  /// MGPCG over the levels (true: for steps far beyond the diffusion limit).
+  bool momentumMultigrid = false;
   double pressureTolerance = 1e-9;
   double momentumTolerance = 1e-10;
   int maxIterations = 300;
@@ -145,6 +151,7 @@ class CompositeFluid {
   CompositeFluidSettings s_;
   CompositeMultigrid pressureSolver_;
   CompositeGrid::Matrix viscous_;          // A_v (flux form, Dirichlet walls)
+  CompositeGrid::Matrix momentum_;         // V / dt + nu A_v / 2 when solved by Jacobi-CG
   std::array<std::vector<double>, 3> wallRhs_;  // b_wall per component (A_v u - b_wall = -V lap u)
   std::unique_ptr<CompositeMultigrid> momentumSolver_;
   double momentumDt_ = 0;   // dt the momentum multigrid was built for

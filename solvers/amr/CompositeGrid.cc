@@ -2,6 +2,11 @@
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
 
 #include "engine/Errors.h"
 
@@ -221,6 +226,57 @@ void multiply(const CompositeGrid::Matrix& a, const std::vector<double>& x,
                         y[i] = s;
                       }
                     });
+}
+
+PoissonSolveStats jacobiConjugateGradients(const CompositeGrid::Matrix& a,
+                                           const std::vector<double>& b, std::vector<double>& x,
+                                           double tolerance, int maxIterations) {
+  const size_t n = b.size();
+  std::vector<double> inv(n), r(n), z(n), p(n), q;
+  for (size_t i = 0; i < n; ++i) inv[i] = 1 / a.coeff(Eigen::Index(i), Eigen::Index(i));
+  auto dot = [n](const std::vector<double>& u, const std::vector<double>& v) {
+    return tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, n, 8192), 0.0,
+        [&](const tbb::blocked_range<size_t>& rg, double s) {
+          for (size_t i = rg.begin(); i < rg.end(); ++i) s += u[i] * v[i];
+          return s;
+        },
+        std::plus<double>());
+  };
+  multiply(a, x, q);
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    r[i] = b[i] - q[i];
+    z[i] = inv[i] * r[i];
+    p[i] = z[i];
+  });
+  PoissonSolveStats st;
+  const double bNorm = std::sqrt(dot(b, b));
+  if (bNorm == 0) {
+    std::fill(x.begin(), x.end(), 0.0);
+    st.converged = true;
+    return st;
+  }
+  double rz = dot(r, z);
+  for (st.iterations = 0; st.iterations < maxIterations; ++st.iterations) {
+    st.relativeResidual = std::sqrt(dot(r, r)) / bNorm;
+    if (st.relativeResidual <= tolerance) {
+      st.converged = true;
+      return st;
+    }
+    multiply(a, p, q);
+    const double alpha = rz / dot(p, q);
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+      z[i] = inv[i] * r[i];
+    });
+    const double rzNew = dot(r, z), beta = rzNew / rz;
+    rz = rzNew;
+    tbb::parallel_for(size_t(0), n, [&](size_t i) { p[i] = z[i] + beta * p[i]; });
+  }
+  st.relativeResidual = std::sqrt(dot(r, r)) / bNorm;
+  st.converged = st.relativeResidual <= tolerance;
+  return st;
 }
 
 }  // namespace hfdib

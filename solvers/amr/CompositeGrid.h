@@ -28,6 +28,8 @@
 #include <memory>
 #include <vector>
 
+#include "solvers/fluid/PoissonMultigrid.h"  // PoissonSolveStats
+
 #include "engine/AmrHierarchy.h"
 #include "solvers/fluid/FluidCase.h"
 
@@ -128,5 +130,13 @@ class CompositeGrid {
 /// y = A x, parallel over rows (TBB).
 void multiply(const CompositeGrid::Matrix& a, const std::vector<double>& x,
               std::vector<double>& y);
+
+/// Conjugate gradients with the diagonal (Jacobi) preconditioner on a symmetric positive
+/// definite A, to ||r|| <= tolerance ||b||; x holds the initial guess. For the implicit viscous
+/// operator V / dt + nu A / 2, whose diagonal dominates (its condition number is below
+/// 1 + 6 nu dt / h^2), it needs no multigrid.
+PoissonSolveStats jacobiConjugateGradients(const CompositeGrid::Matrix& a,
+                                           const std::vector<double>& b, std::vector<double>& x,
+                                           double tolerance, int maxIterations);
 
 }  // namespace hfdib
