@@ -315,7 +315,6 @@ void CompositeFluid::applyForcing(std::array<std::vector<double>, 3>& uStar, dou
 Vec3d CompositeFluid::sample(const std::array<std::vector<double>, 3>& u, const Vec3d& x) const {
   const AmrHierarchy& h = grid_->hierarchy();
   const double h0 = h.voxelSize(0);
-  const auto& n = h.cells(0);
   int i0[3];
   double w[3];
   for (int b = 0; b < 3; ++b) {
@@ -328,14 +327,12 @@ Vec3d CompositeFluid::sample(const std::array<std::vector<double>, 3>& u, const 
   for (int corner = 0; corner < 8; ++corner) {
     const int d[3] = {corner & 1, (corner >> 1) & 1, (corner >> 2) & 1};
     Coord3 cell;
-    bool inside = true;
     double wc = 1;
     for (int b = 0; b < 3; ++b) {
       cell[b] = i0[b] + d[b];
-      inside = inside && cell[b] >= 0 && cell[b] < n[b];
       wc *= d[b] ? w[b] : 1 - w[b];
     }
-    if (!inside) continue;
+    if (!h.wrapIntoBox(0, cell)) continue;
     const int64_t leaf = h.leafAtFinestCell(cell);
     for (int a = 0; a < 3; ++a) sum[a] += wc * u[a][size_t(leaf)];
     weight += wc;
