@@ -337,8 +337,14 @@ Vec3d CompositeFluid::sample(const std::array<std::vector<double>, 3>& u, const 
     for (int a = 0; a < 3; ++a) sum[a] += wc * u[a][size_t(leaf)];
     weight += wc;
   }
-  if (weight > 0)
-    for (double& v : sum) v /= weight;
+  // Corners beyond a wall are left out (a zero-gradient value there); a point with none left
+  // lies more than half a cell beyond the box.
+  if (!(weight > 0))
+    throw SimulationError(fmt::format(
+        "composite fluid: a forcing probe at ({:.6g}, {:.6g}, {:.6g}) m lies beyond the box (a "
+        "body within 3.5 cells of a wall)",
+        x[0], x[1], x[2]));
+  for (double& v : sum) v /= weight;
   return sum;
 }
 

@@ -159,7 +159,8 @@ class CompositeFluid {
   std::array<std::vector<double>, 3> u_, nPrev_;
   std::vector<double> uf_, p_;
   /// The predictor's velocity at x (trilinear over the finest cells' centres, each taking the
-  /// value of the leaf that holds it; periodic axes wrap, corners beyond a wall are left out).
+  /// value of the leaf that holds it; periodic axes wrap, corners beyond a wall are left out:
+  /// a zero-gradient value within half a cell of a wall, SimulationError beyond).
   Vec3d sample(const std::array<std::vector<double>, 3>& u, const Vec3d& x) const;
   /// The target of a forced leaf from the predictor u* (its probe, if it has one).
   Vec3d forcingTarget(const ForcedLeaf& f, const std::array<std::vector<double>, 3>& uStar) const;

@@ -2,13 +2,12 @@
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
 #include "engine/Errors.h"
+#include "solvers/fluid/ParallelOps.h"
 
 namespace hfdib {
 
@@ -231,24 +230,10 @@ void multiply(const CompositeGrid::Matrix& a, const std::vector<double>& x,
 PoissonSolveStats jacobiConjugateGradients(const CompositeGrid::Matrix& a,
                                            const std::vector<double>& b, std::vector<double>& x,
                                            double tolerance, int maxIterations) {
+  // Deterministic reductions (hfdib::dot): the result does not depend on the thread count.
   const size_t n = b.size();
-  std::vector<double> inv(n), r(n), z(n), p(n), q;
-  for (size_t i = 0; i < n; ++i) inv[i] = 1 / a.coeff(Eigen::Index(i), Eigen::Index(i));
-  auto dot = [n](const std::vector<double>& u, const std::vector<double>& v) {
-    return tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, n, 8192), 0.0,
-        [&](const tbb::blocked_range<size_t>& rg, double s) {
-          for (size_t i = rg.begin(); i < rg.end(); ++i) s += u[i] * v[i];
-          return s;
-        },
-        std::plus<double>());
-  };
-  multiply(a, x, q);
-  tbb::parallel_for(size_t(0), n, [&](size_t i) {
-    r[i] = b[i] - q[i];
-    z[i] = inv[i] * r[i];
-    p[i] = z[i];
-  });
+  x.resize(n, 0.0);
+  const Eigen::VectorXd diagonal = a.diagonal();
   PoissonSolveStats st;
   const double bNorm = std::sqrt(dot(b, b));
   if (bNorm == 0) {
@@ -256,6 +241,13 @@ PoissonSolveStats jacobiConjugateGradients(const CompositeGrid::Matrix& a,
     st.converged = true;
     return st;
   }
+  std::vector<double> r(n), z(n), p(n), q;
+  multiply(a, x, q);
+  forEachIndex(n, [&](size_t i) {
+    r[i] = b[i] - q[i];
+    z[i] = r[i] / diagonal[Eigen::Index(i)];
+    p[i] = z[i];
+  });
   double rz = dot(r, z);
   for (st.iterations = 0; st.iterations < maxIterations; ++st.iterations) {
     st.relativeResidual = std::sqrt(dot(r, r)) / bNorm;
@@ -265,14 +257,14 @@ PoissonSolveStats jacobiConjugateGradients(const CompositeGrid::Matrix& a,
     }
     multiply(a, p, q);
     const double alpha = rz / dot(p, q);
-    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    forEachIndex(n, [&](size_t i) {
       x[i] += alpha * p[i];
       r[i] -= alpha * q[i];
-      z[i] = inv[i] * r[i];
+      z[i] = r[i] / diagonal[Eigen::Index(i)];
     });
     const double rzNew = dot(r, z), beta = rzNew / rz;
     rz = rzNew;
-    tbb::parallel_for(size_t(0), n, [&](size_t i) { p[i] = z[i] + beta * p[i]; });
+    forEachIndex(n, [&](size_t i) { p[i] = z[i] + beta * p[i]; });
   }
   st.relativeResidual = std::sqrt(dot(r, r)) / bNorm;
   st.converged = st.relativeResidual <= tolerance;

@@ -28,10 +28,9 @@
 #include <memory>
 #include <vector>
 
-#include "solvers/fluid/PoissonMultigrid.h"  // PoissonSolveStats
-
 #include "engine/AmrHierarchy.h"
 #include "solvers/fluid/FluidCase.h"
+#include "solvers/fluid/PoissonMultigrid.h"  // PoissonSolveStats
 
 namespace hfdib {
 
@@ -133,8 +132,9 @@ void multiply(const CompositeGrid::Matrix& a, const std::vector<double>& x,
 
 /// Conjugate gradients with the diagonal (Jacobi) preconditioner on a symmetric positive
 /// definite A, to ||r|| <= tolerance ||b||; x holds the initial guess. For the implicit viscous
-/// operator V / dt + nu A / 2, whose diagonal dominates (its condition number is below
-/// 1 + 6 nu dt / h^2), it needs no multigrid.
+/// operator V / dt + nu A / 2, whose diagonal dominates (on a uniform grid its condition number
+/// is below about 1 + 6 nu dt / h^2; the coarse-fine stencils change that little), it needs no
+/// multigrid. Reductions are deterministic (ParallelOps.h).
 PoissonSolveStats jacobiConjugateGradients(const CompositeGrid::Matrix& a,
                                            const std::vector<double>& b, std::vector<double>& x,
                                            double tolerance, int maxIterations);

@@ -14,7 +14,8 @@
 //       F = rho_f (-sum_c f_c + (I^n - I^(n-1)) / dt),  I = sum_c lambda_c V_c u_c,
 //       T = rho_f (-sum_c r_c x f_c + (L^n - L^(n-1)) / dt),  L = sum_c lambda_c V_c r_c x u_c,
 //     f_c = V_c (s_c + lambda_c (U_c - u*_c) / dt) the forcing per leaf with its carried source
-//     s_c (CompositeFluid::setForcing), r_c from the centre; I and L are taken at the end of the
+//     s_c (CompositeFluid::setForcing), r_c the leaf's arm from the centre (its centre, or the
+//     surface point for a probed leaf of the interpolated forcing); I and L are taken at the end of the
 //     step, after the projection (the uniform solver takes them after the forcing, before its
 //     projection), and L^(n-1) is moved to the new centre;
 //  4. Newton-Euler, explicit: m dU/dt = F + (m - rho_f V) g (gravity is not a fluid body force:

@@ -68,8 +68,7 @@ namespace {
 // The torque: a sphere spun at a fixed rate at the centre of a closed box of fluid at rest, at
 // rotational Reynolds number Omega R^2 / nu = 0.1, against the Stokes torque 8 pi mu R^3 Omega
 // (Lamb; the walls at 7 D add (R / L)^3 ~ 0.3 %, the O(Re^2) inertia less), 8 cells/D, 3 levels,
-// band 4. Returns the relative error of the last step's torque; HFDIB_SPIN_K overrides
-// nu dt / h^2.
+// band 4. Returns the relative error of the last step's torque.
 double spinningTorqueError(SphereForcingMode mode, double diffusionNumber) {
   const double D = 0.015, R = 0.5 * D, L = 0.1, nu = 3.85e-4, rho = 970;
   const double omega = 0.1 * nu / (R * R);
@@ -90,7 +89,6 @@ double spinningTorqueError(SphereForcingMode mode, double diffusionNumber) {
   sphere.prescribe({0, 0, 0}, {0, 0, omega});
   // The rotlet decays as 1/r^2: the torque settles within some tens of R^2 / nu (2 s = 14 R^2 /
   // nu; it moves by 4e-4 of itself over the last quarter).
-  if (const char* k = std::getenv("HFDIB_SPIN_K")) diffusionNumber = std::atof(k);
   const double dt = diffusionNumber * h * h / nu;
   const int steps = int(2.0 / dt);
   double last = 0;
