@@ -227,48 +227,61 @@ void multiply(const CompositeGrid::Matrix& a, const std::vector<double>& x,
                     });
 }
 
-PoissonSolveStats jacobiConjugateGradients(const CompositeGrid::Matrix& a,
-                                           const std::vector<double>& b, std::vector<double>& x,
-                                           double tolerance, int maxIterations) {
-  // Deterministic reductions (hfdib::dot): the result does not depend on the thread count.
+PoissonSolveStats conjugateGradients(const CompositeGrid::Matrix& a, const std::vector<double>& b,
+                                     std::vector<double>& x, double tolerance, int maxIterations,
+                                     const Preconditioner& precondition) {
   const size_t n = b.size();
   x.resize(n, 0.0);
-  const Eigen::VectorXd diagonal = a.diagonal();
-  PoissonSolveStats st;
-  const double bNorm = std::sqrt(dot(b, b));
-  if (bNorm == 0) {
+  std::vector<double> r(n), z(n), p(n), q(n);
+  PoissonSolveStats stats;
+  const double bnorm = std::sqrt(dot(b, b));
+  if (bnorm == 0) {
     std::fill(x.begin(), x.end(), 0.0);
-    st.converged = true;
-    return st;
+    stats.converged = true;
+    return stats;
   }
-  std::vector<double> r(n), z(n), p(n), q;
   multiply(a, x, q);
-  forEachIndex(n, [&](size_t i) {
-    r[i] = b[i] - q[i];
-    z[i] = r[i] / diagonal[Eigen::Index(i)];
-    p[i] = z[i];
-  });
+  forEachIndex(n, [&](size_t i) { r[i] = b[i] - q[i]; });
+  stats.relativeResidual = std::sqrt(dot(r, r)) / bnorm;
+  if (stats.relativeResidual <= tolerance) {  // the initial guess is already the solution
+    stats.converged = true;
+    return stats;
+  }
+  precondition(r, z);
+  p = z;
   double rz = dot(r, z);
-  for (st.iterations = 0; st.iterations < maxIterations; ++st.iterations) {
-    st.relativeResidual = std::sqrt(dot(r, r)) / bNorm;
-    if (st.relativeResidual <= tolerance) {
-      st.converged = true;
-      return st;
-    }
+  for (int it = 1; it <= maxIterations; ++it) {
     multiply(a, p, q);
     const double alpha = rz / dot(p, q);
     forEachIndex(n, [&](size_t i) {
       x[i] += alpha * p[i];
       r[i] -= alpha * q[i];
-      z[i] = r[i] / diagonal[Eigen::Index(i)];
     });
-    const double rzNew = dot(r, z), beta = rzNew / rz;
+    stats.iterations = it;
+    stats.relativeResidual = std::sqrt(dot(r, r)) / bnorm;
+    if (stats.relativeResidual <= tolerance) {
+      stats.converged = true;
+      break;
+    }
+    precondition(r, z);
+    const double rzNew = dot(r, z);
+    const double beta = rzNew / rz;
     rz = rzNew;
     forEachIndex(n, [&](size_t i) { p[i] = z[i] + beta * p[i]; });
   }
-  st.relativeResidual = std::sqrt(dot(r, r)) / bNorm;
-  st.converged = st.relativeResidual <= tolerance;
-  return st;
+  return stats;
+}
+
+PoissonSolveStats jacobiConjugateGradients(const CompositeGrid::Matrix& a,
+                                           const std::vector<double>& b, std::vector<double>& x,
+                                           double tolerance, int maxIterations) {
+  const Eigen::VectorXd diagonal = a.diagonal();
+  return conjugateGradients(a, b, x, tolerance, maxIterations,
+                            [&](const std::vector<double>& r, std::vector<double>& z) {
+                              forEachIndex(r.size(), [&](size_t i) {
+                                z[i] = r[i] / diagonal[Eigen::Index(i)];
+                              });
+                            });
 }
 
 }  // namespace hfdib

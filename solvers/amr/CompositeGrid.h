@@ -25,6 +25,7 @@
 #include <Eigen/Sparse>
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -130,11 +131,19 @@ class CompositeGrid {
 void multiply(const CompositeGrid::Matrix& a, const std::vector<double>& x,
               std::vector<double>& y);
 
-/// Conjugate gradients with the diagonal (Jacobi) preconditioner on a symmetric positive
-/// definite A, to ||r|| <= tolerance ||b||; x holds the initial guess. For the implicit viscous
+/// Preconditioned conjugate gradients on a symmetric positive definite A (or semi-definite,
+/// with b and every preconditioned residual in its range), to ||r|| <= tolerance ||b||; x holds
+/// the initial guess. precondition(r, z) sets z = M^-1 r for a symmetric positive M. Reductions
+/// are deterministic (ParallelOps.h).
+using Preconditioner = std::function<void(const std::vector<double>& r, std::vector<double>& z)>;
+PoissonSolveStats conjugateGradients(const CompositeGrid::Matrix& a, const std::vector<double>& b,
+                                     std::vector<double>& x, double tolerance, int maxIterations,
+                                     const Preconditioner& precondition);
+
+/// conjugateGradients with the diagonal (Jacobi) preconditioner. For the implicit viscous
 /// operator V / dt + nu A / 2, whose diagonal dominates (on a uniform grid its condition number
 /// is below about 1 + 6 nu dt / h^2; the coarse-fine stencils change that little), it needs no
-/// multigrid. Reductions are deterministic (ParallelOps.h).
+/// multigrid.
 PoissonSolveStats jacobiConjugateGradients(const CompositeGrid::Matrix& a,
                                            const std::vector<double>& b, std::vector<double>& x,
                                            double tolerance, int maxIterations);

@@ -146,54 +146,17 @@ void CompositeMultigrid::vcycle(int k) {
 PoissonSolveStats CompositeMultigrid::solve(const std::vector<double>& bIn, std::vector<double>& x,
                                             double tolerance, int maxIterations) {
   const CompositeGrid::Matrix& a = op_.rows() ? op_ : levels_[0]->a;
-  const size_t n = bIn.size();
-  x.resize(n, 0.0);
-  std::vector<double> b = bIn, r(n), z(n), p(n), q(n);
+  std::vector<double> b = bIn;
   removeMean(b);
-  PoissonSolveStats stats;
-  const double bnorm = std::sqrt(dot(b, b));
-  if (bnorm == 0) {
-    std::fill(x.begin(), x.end(), 0.0);
-    stats.converged = true;
-    return stats;
-  }
-  multiply(a, x, q);
-  forEachIndex(n, [&](size_t i) { r[i] = b[i] - q[i]; });
-  stats.relativeResidual = std::sqrt(dot(r, r)) / bnorm;
-  if (stats.relativeResidual <= tolerance) {  // the initial guess is already the solution
-    stats.converged = true;
-    removeMean(x);
-    return stats;
-  }
-  auto precondition = [&]() {
-    Level& L0 = *levels_[0];
-    L0.b = r;
-    vcycle(0);
-    z = L0.x;
-    removeMean(z);
-  };
-  precondition();
-  p = z;
-  double rz = dot(r, z);
-  for (int it = 1; it <= maxIterations; ++it) {
-    multiply(a, p, q);
-    const double alpha = rz / dot(p, q);
-    forEachIndex(n, [&](size_t i) {
-      x[i] += alpha * p[i];
-      r[i] -= alpha * q[i];
-    });
-    stats.iterations = it;
-    stats.relativeResidual = std::sqrt(dot(r, r)) / bnorm;
-    if (stats.relativeResidual <= tolerance) {
-      stats.converged = true;
-      break;
-    }
-    precondition();
-    const double rzNew = dot(r, z);
-    const double beta = rzNew / rz;
-    rz = rzNew;
-    forEachIndex(n, [&](size_t i) { p[i] = z[i] + beta * p[i]; });
-  }
+  const PoissonSolveStats stats = conjugateGradients(
+      a, b, x, tolerance, maxIterations,
+      [&](const std::vector<double>& r, std::vector<double>& z) {
+        Level& L0 = *levels_[0];
+        L0.b = r;
+        vcycle(0);
+        z = L0.x;
+        removeMean(z);
+      });
   removeMean(x);
   return stats;
 }

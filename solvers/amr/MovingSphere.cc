@@ -25,8 +25,8 @@ void insideMomentum(const CompositeFluid& fluid, const SphereForcing& f, const V
   const auto& vol = fluid.grid().volumes();
   const auto& u = fluid.velocity();
   p = l = {0, 0, 0};
-  for (size_t k = 0; k < f.leaves.size(); ++k) {
-    const int64_t c = f.leaves[k];
+  for (size_t k = 0; k < f.forced.size(); ++k) {
+    const int64_t c = f.forced[k].leaf;
     const auto x = h.centre(size_t(c));
     const Vec3d r{x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};
     const Vec3d uc{u[0][c], u[1][c], u[2][c]};
@@ -104,7 +104,6 @@ SphereForcing sphereForcing(const AmrHierarchy& h, const Vec3d& centre, double r
           const Vec3d wr = cross(spin, arm);
           fl.surface = {velocity[0] + wr[0], velocity[1] + wr[1], velocity[2] + wr[2]};
         }
-        f.leaves.push_back(c);
         f.lambda.push_back(lambda);
         f.forced.push_back(fl);
         f.arm.push_back(arm);
@@ -128,7 +127,7 @@ size_t MovingSphere::applyForcing(CompositeFluid& fluid) {
   if (!started_) insideMomentum(fluid, forcing_, x_, inside_, insideL_);
   started_ = true;
   fluid.setForcing(forcing_.forced);
-  return forcing_.leaves.size();
+  return forcing_.forced.size();
 }
 
 void MovingSphere::regridded(const CompositeFluid& old, const CompositeFluid& fluid) {
@@ -139,7 +138,8 @@ void MovingSphere::regridded(const CompositeFluid& old, const CompositeFluid& fl
   const AmrHierarchy& from = old.grid().hierarchy();
   const AmrHierarchy& to = fluid.grid().hierarchy();
   SphereForcing same = forcing_;
-  for (int64_t& c : same.leaves) {
+  for (ForcedLeaf& fl : same.forced) {
+    int64_t& c = fl.leaf;
     const AmrLeaf& lf = from.leaf(size_t(c));
     c = to.lookup(lf.level, lf.cell);
     if (c < 0)
@@ -167,11 +167,11 @@ void MovingSphere::keepInside(const Vec3d& p, const Vec3d& l) {
 void MovingSphere::advance(const CompositeFluid& fluid, double dt) {
   constexpr double kPi = 3.14159265358979323846;
   const auto& f = fluid.forcingPerLeaf();
-  if (f.size() != forcing_.leaves.size())
+  if (f.size() != forcing_.forced.size())
     throw SimulationError(fmt::format(
         "moving sphere: the fluid forced {} leaves, the sphere set {} (advance() must follow "
         "the fluid step of applyForcing())",
-        f.size(), forcing_.leaves.size()));
+        f.size(), forcing_.forced.size()));
   // The force from the total (the carried source of leaves just left included), the torque
   // from the forced leaves with their arms (the surface point for a probed leaf).
   const Vec3d sumF = fluid.forcingRate();

@@ -54,9 +54,8 @@ enum class SphereForcingMode {
 };
 
 struct SphereForcing {
-  std::vector<int64_t> leaves;
-  std::vector<double> lambda;     ///< solid fraction (the inside momentum's weight)
-  std::vector<ForcedLeaf> forced;  ///< weight, target or probe, per leaf
+  std::vector<ForcedLeaf> forced;  ///< leaf, weight, target or probe
+  std::vector<double> lambda;     ///< solid fraction per forced leaf (the inside momentum's weight)
   std::vector<Vec3d> arm;          ///< torque arm from the centre, m
 };
 

@@ -40,14 +40,14 @@ TEST(MovingSphere, IndicatorVolume) {
   const SphereForcing f = sphereForcing(*hier, x, r, {1, 0, 0}, {0, 0, 0});
   double v = 0;
   int coarse = 0;
-  for (size_t k = 0; k < f.leaves.size(); ++k) {
-    const int level = hier->leaf(size_t(f.leaves[k])).level;
+  for (size_t k = 0; k < f.forced.size(); ++k) {
+    const int level = hier->leaf(size_t(f.forced[k].leaf)).level;
     v += f.lambda[k] * std::pow(hier->voxelSize(level), 3);
     coarse += level > 0;
   }
   const double err = v / (4.0 / 3.0 * kPi * r * r * r) - 1;
   std::printf("sphere volume from lambda: relative error %.3e over %zu leaves (%d coarse)\n", err,
-              f.leaves.size(), coarse);
+              f.forced.size(), coarse);
   EXPECT_LT(std::abs(err), 2e-4);
   EXPECT_GT(coarse, 0);  // the core is coarse: the band is 3 cells and R is 8
 }
