@@ -68,6 +68,13 @@ CompositeFluid::CompositeFluid(std::shared_ptr<const CompositeGrid> grid,
   }
   p_.assign(n, 0.0);
   uf_.assign(grid_->faces().size(), 0.0);
+  cfSlot_.assign(grid_->faces().size(), -1);
+  for (size_t i = 0; i < grid_->faces().size(); ++i)
+    if (CompositeGrid::coarseFine(grid_->faces()[i])) {
+      cfSlot_[i] = int64_t(cfFaces_.size());
+      cfFaces_.push_back(i);
+    }
+  dq_.assign(cfFaces_.size(), {0, 0, 0, 0});
   // A_v: the pressure operator with walls and inlets as Dirichlet faces (the wall half a cell
   // from the leaf centre) and outlets as Neumann faces for the velocity.
   std::vector<Eigen::Triplet<double>> t;
@@ -92,11 +99,56 @@ double CompositeFluid::faceBoundaryVelocity(const CompositeFace& f, int componen
 }
 
 void CompositeFluid::interpolateToFaces(const std::array<std::vector<double>, 3>& u,
-                                        std::vector<double>& uf) const {
+                                        std::vector<double>& uf,
+                                        std::vector<std::array<double, 4>>& dq) const {
   const auto& faces = grid_->faces();
   const AmrHierarchy& h = grid_->hierarchy();
   uf.resize(faces.size());
   forEachIndex(faces.size(), [&](size_t i) { uf[i] = faceValue(h, faces[i], u); });
+  dq.assign(cfFaces_.size(), {0, 0, 0, 0});
+  if (!s_.quarterVelocities) return;
+  forEachIndex(cfFaces_.size(), [&](size_t k) {
+    dq[k] = quarterDeviation(cfFaces_[k], u[faces[cfFaces_[k]].axis]);
+  });
+}
+
+std::array<double, 4> CompositeFluid::quarterDeviation(size_t i,
+                                                       const std::vector<double>& ua) const {
+  // Each quarter: the linear interpolation along the axis between its fine leaf (half a fine
+  // cell from the face) and the coarse leaf's value moved sideways to that leaf's line (a fine
+  // cell from it). The sideways offsets cancel over the 4, so their mean is the shared face's
+  // interpolation; the mean is taken off again so that the deviations sum to zero exactly.
+  const CompositeFace& f = grid_->faces()[i];
+  const bool fineHi = f.nHi == 4;
+  const double dc = halfSize(grid_->hierarchy(), fineHi ? f.lo[0] : f.hi[0]), df = 0.5 * dc;
+  std::array<double, 4> v;
+  double mean = 0;
+  for (int q = 0; q < 4; ++q) {
+    const int64_t fine = fineHi ? f.hi[q] : f.lo[q];
+    v[q] = (df * grid_->coarseValueAtFine(i, q, ua) + dc * ua[fine]) / (dc + df);
+    mean += 0.25 * v[q];
+  }
+  for (double& x : v) x -= mean;
+  return v;
+}
+
+double CompositeFluid::quarterVelocity(size_t i, int q) const {
+  return cfSlot_[i] >= 0 ? uf_[i] + dq_[cfSlot_[i]][q] : uf_[i];
+}
+
+void CompositeFluid::divergence(const std::vector<double>& uf,
+                                const std::vector<std::array<double, 4>>& dq,
+                                std::vector<double>& div) const {
+  grid_->divergence(uf, div);
+  // The fine leaves' own quarters (the coarse leaf sees their mean: the deviations sum to 0).
+  // Serial: a fine leaf at an edge of the band is behind up to 3 coarse faces.
+  const auto& faces = grid_->faces();
+  for (size_t k = 0; k < cfFaces_.size(); ++k) {
+    const CompositeFace& f = faces[cfFaces_[k]];
+    const bool fineHi = f.nHi == 4;
+    const double a = (fineHi ? -0.25 : 0.25) * f.area;  // outflow through the fine leaf's face
+    for (int q = 0; q < 4; ++q) div[size_t(fineHi ? f.hi[q] : f.lo[q])] += a * dq[k][q];
+  }
 }
 
 double CompositeFluid::faceValue(const AmrHierarchy& h, const CompositeFace& f,
@@ -156,8 +208,8 @@ double CompositeFluid::advectedValue(const CompositeFace& f, bool fromLo,
   return vanLeer(up, down, farUpwind(size_t(c), f.axis, fromLo, v, up));
 }
 
-void CompositeFluid::coarseFineValues(size_t i, double flux, Advection mode, int a,
-                                      std::array<double, 4>& v) const {
+void CompositeFluid::coarseFineValues(size_t i, const std::array<double, 4>& flux,
+                                      Advection mode, int a, std::array<double, 4>& v) const {
   // The advected value through the quarter of the coarse face behind each fine leaf: its own
   // value and the coarse leaf's moved sideways to its line (CompositeGrid::coarseValueAtFine).
   // Each fine leaf takes a quarter of the flux and the coarse leaf the sum, so momentum is
@@ -165,11 +217,12 @@ void CompositeFluid::coarseFineValues(size_t i, double flux, Advection mode, int
   // the far-upwind value behind the upwind leaf: the coarse leaf's for the coarse side, each
   // fine leaf's own for the fine side.
   const CompositeFace& f = grid_->faces()[i];
-  const bool fineHi = f.nHi == 4, upIsLo = flux > 0;
+  const bool fineHi = f.nHi == 4;
   const int64_t coarse = fineHi ? f.lo[0] : f.hi[0];
-  const bool fromCoarse = upIsLo == fineHi;  // the flux leaves the coarse leaf
   const double dc = halfSize(grid_->hierarchy(), coarse), df = 0.5 * dc;
   for (int k = 0; k < 4; ++k) {
+    const bool upIsLo = flux[k] > 0;
+    const bool fromCoarse = upIsLo == fineHi;  // the flux leaves the coarse leaf
     const int64_t fine = fineHi ? f.hi[k] : f.lo[k];
     const double uc = grid_->coarseValueAtFine(i, k, u_[a]), uf = u_[a][fine];
     if (mode == Advection::Central) {
@@ -198,14 +251,18 @@ void CompositeFluid::advection(std::array<std::vector<double>, 3>& n) const {
   forEachIndex(faces.size(), [&](size_t i) {
     const CompositeFace& f = faces[i];
     const double q = f.area * uf_[i];  // volume flux from lo to hi
+    if (cfSlot_[i] >= 0) {
+      std::array<double, 4> qk;  // through each fine leaf's quarter
+      for (int k = 0; k < 4; ++k) qk[k] = 0.25 * f.area * (uf_[i] + dq_[cfSlot_[i]][k]);
+      for (int a = 0; a < 3; ++a) {
+        std::array<double, 4> v;
+        coarseFineValues(i, qk, mode, a, v);
+        for (int k = 0; k < 4; ++k) flux[a][i][k] = qk[k] * v[k];
+      }
+      return;
+    }
     if (q == 0) return;
     for (int a = 0; a < 3; ++a) {
-      if (CompositeGrid::coarseFine(f)) {
-        std::array<double, 4> v;
-        coarseFineValues(i, q, mode, a, v);
-        for (int k = 0; k < 4; ++k) flux[a][i][k] = 0.25 * q * v[k];
-        continue;
-      }
       double v;
       if (f.wall) {
         v = faceBoundaryVelocity(f, a);
@@ -261,9 +318,11 @@ void CompositeFluid::buildViscous(double dt) {
   momentumDt_ = dt;
 }
 
-void CompositeFluid::project(std::vector<double>& ufStar, double dt, std::vector<double>& phi) {
+void CompositeFluid::project(std::vector<double>& ufStar,
+                             const std::vector<std::array<double, 4>>& dq, double dt,
+                             std::vector<double>& phi) {
   std::vector<double> div, gphi;
-  grid_->divergence(ufStar, div);
+  divergence(ufStar, dq, div);
   for (double& d : div) d = -d / dt;
   phi.assign(grid_->cellCount(), 0.0);
   const auto stats = pressureSolver_.solve(div, phi, s_.pressureTolerance, s_.maxIterations);
@@ -441,7 +500,7 @@ void CompositeFluid::regridFrom(const CompositeFluid& old) {
   haveHistory_ = old.haveHistory_;
   transferFaces(old);
   std::vector<double> phi;
-  project(uf_, 1.0, phi);
+  project(uf_, dq_, 1.0, phi);
 }
 
 namespace {
@@ -481,13 +540,20 @@ void CompositeFluid::transferFaces(const CompositeFluid& old) {
   forEachIndex(nf.size(), [&](size_t i) {
     const auto it = oldFaces.find(faceKey(to, nf[i]));
     uf_[i] = it != oldFaces.end() ? old.uf_[it->second] : faceValue(to, nf[i], u_);
+    if (cfSlot_[i] < 0) return;
+    // The key of a coarse-fine face names its coarse cell and its parent of the fine ones, so
+    // a matched face has the same 4 fine leaves, in the same order.
+    const int64_t o = it != oldFaces.end() ? old.cfSlot_[it->second] : -1;
+    dq_[cfSlot_[i]] = o >= 0 ? old.dq_[o]
+                      : s_.quarterVelocities ? quarterDeviation(i, u_[nf[i].axis])
+                                             : std::array<double, 4>{0, 0, 0, 0};
   });
 }
 
 void CompositeFluid::projectInitial() {
-  interpolateToFaces(u_, uf_);
+  interpolateToFaces(u_, uf_, dq_);
   std::vector<double> phi;
-  project(uf_, 1.0, phi);
+  project(uf_, dq_, 1.0, phi);
 }
 
 void CompositeFluid::step(double dt) {
@@ -537,15 +603,17 @@ void CompositeFluid::step(double dt) {
     forEachIndex(n, [&](size_t c) { back[a][c] = uStar[a][c] + dt * gc[a][c]; });
   }
   std::vector<double> ufStar;
-  interpolateToFaces(back, ufStar);
+  std::vector<std::array<double, 4>> dqStar;
+  interpolateToFaces(back, ufStar, dqStar);
   const auto& faces = grid_->faces();
   forEachIndex(ufStar.size(), [&](size_t i) {
     if (!faces[i].wall) ufStar[i] -= dt * gf[i];
   });
   u_ = std::move(uStar);
   std::vector<double> phi;
-  project(ufStar, dt, phi);
+  project(ufStar, dqStar, dt, phi);
   uf_ = std::move(ufStar);
+  dq_ = std::move(dqStar);
   forEachIndex(n, [&](size_t c) { p_[c] += phi[c]; });
   for (int a = 0; a < 3; ++a) {
     const double bad = deterministicSum(n, [&](size_t c) { return std::isfinite(u_[a][c]) ? 0.0 : 1.0; });
@@ -578,7 +646,7 @@ std::vector<double> CompositeFluid::vorticityMagnitude() const {
 
 double CompositeFluid::maxDivergence() const {
   std::vector<double> div;
-  grid_->divergence(uf_, div);
+  divergence(uf_, dq_, div);
   const auto& vol = grid_->volumes();
   return parallelMax(div.size(), [&](size_t c) { return std::abs(div[c]) / vol[c]; });
 }

@@ -17,6 +17,11 @@
 //  3. u_f* = I(u* + dt G_c p^n) - dt G_f p^n (I: face interpolation; inlets and walls take their
 //     given normal velocity), A phi = -D u_f* / dt, u_f = u_f* - dt G_f phi,
 //     u^(n+1)_c = u*_c - dt G_c phi, p^(n+1) = p^n + phi (incremental pressure).
+//     At a coarse-fine face each fine leaf's quarter has its own u_f* (I with the coarse value
+//     moved sideways to the fine leaf's line); the projection moves the 4 alike by the shared
+//     face's gradient, so A is unchanged and D u_f = 0 holds on the fine leaves and the coarse
+//     one. One shared normal velocity made the interface first order for the velocity (the
+//     Taylor-Green error at 32/16 was 1.9x what it is with the quarters; docs/ADAPTIVE.md).
 // G_c is the mean of a leaf's two face gradients along each axis (wall faces: zero gradient; a
 // fine leaf behind a coarse face: the gradient through its own quarter, subFaceGradient). In a single-level hierarchy this is the collocated scheme of
 // a uniform grid; the MAC FluidSolver stays the solver for uniform grids.
@@ -47,6 +52,11 @@ struct CompositeFluidSettings {
   /// 14-28 % less CPU per run than the multigrid at nu dt / h^2 = 0.15-2, docs/BENCHMARKS.md) or
   /// MGPCG over the levels (true: for steps far beyond the diffusion limit).
   bool momentumMultigrid = false;
+  /// Each fine leaf behind a coarse face has its own normal velocity through its quarter
+  /// (true) rather than the shared face's one. The projection corrects the 4 quarters alike
+  /// with the shared face's pressure gradient, so the pressure operator is unchanged (symmetric)
+  /// and the coarse leaf sees their mean; each fine leaf sees its own.
+  bool quarterVelocities = true;
   double pressureTolerance = 1e-9;
   double momentumTolerance = 1e-10;
   int maxIterations = 300;
@@ -75,7 +85,11 @@ class CompositeFluid {
   /// Cell-centred velocity components (write them, then call projectInitial()).
   std::array<std::vector<double>, 3>& velocity() { return u_; }
   const std::array<std::vector<double>, 3>& velocity() const { return u_; }
+  /// The normal velocity per face; at a coarse-fine face the mean of its 4 quarters.
   const std::vector<double>& faceVelocity() const { return uf_; }
+  /// The normal velocity through the quarter of face i behind its fine leaf q (0..3), for a
+  /// coarse-fine face i; faceVelocity()[i] for the others.
+  double quarterVelocity(size_t i, int q) const;
   const std::vector<double>& pressure() const { return p_; }
   const CompositeGrid& grid() const { return *grid_; }
 
@@ -127,7 +141,16 @@ class CompositeFluid {
   void transferFaces(const CompositeFluid& old);
   /// The direct forcing of the listed leaves on u* (setForcing), with the carried source.
   void applyForcing(std::array<std::vector<double>, 3>& uStar, double dt);
-  void interpolateToFaces(const std::array<std::vector<double>, 3>& u, std::vector<double>& uf) const;
+  /// Face velocities of the centred field u: uf per face and, for the coarse-fine faces, the
+  /// deviations dq of the quarters from it (zero-sum; zero without quarterVelocities).
+  void interpolateToFaces(const std::array<std::vector<double>, 3>& u, std::vector<double>& uf,
+                          std::vector<std::array<double, 4>>& dq) const;
+  /// dq of coarse-fine face i (its quarters' linear interpolation along the axis, with the
+  /// coarse value moved sideways to each fine leaf's line, less the face's mean).
+  std::array<double, 4> quarterDeviation(size_t i, const std::vector<double>& ua) const;
+  /// D u with each fine leaf's own quarter: grid().divergence(uf) plus the deviations.
+  void divergence(const std::vector<double>& uf, const std::vector<std::array<double, 4>>& dq,
+                  std::vector<double>& div) const;
   /// One face of interpolateToFaces: the given velocity on walls and inlets, the leaf's on
   /// outlets, the linear interpolation along the axis elsewhere.
   double faceValue(const AmrHierarchy& h, const CompositeFace& f,
@@ -141,10 +164,11 @@ class CompositeFluid {
                    double fallback) const;
   double advectedValue(const CompositeFace& f, bool fromLo, const std::vector<double>& v,
                        Advection mode) const;
-  void coarseFineValues(size_t face, double flux, Advection mode, int component,
-                        std::array<double, 4>& v) const;
+  void coarseFineValues(size_t face, const std::array<double, 4>& flux, Advection mode,
+                        int component, std::array<double, 4>& v) const;
   double faceBoundaryVelocity(const CompositeFace& f, int component) const;
-  void project(std::vector<double>& ufStar, double dt, std::vector<double>& phi);
+  void project(std::vector<double>& ufStar, const std::vector<std::array<double, 4>>& dq,
+               double dt, std::vector<double>& phi);
   void buildViscous(double dt);
 
   std::shared_ptr<const CompositeGrid> grid_;
@@ -158,6 +182,10 @@ class CompositeFluid {
   double operatorDt_ = 0;   // dt of the current viscous operator
   std::array<std::vector<double>, 3> u_, nPrev_;
   std::vector<double> uf_, p_;
+  /// The coarse-fine faces (their indices) and, per face, its place in that list (-1: none).
+  std::vector<size_t> cfFaces_;
+  std::vector<int64_t> cfSlot_;
+  std::vector<std::array<double, 4>> dq_;  // the quarters' deviations, per coarse-fine face
   /// The predictor's velocity at x (trilinear over the finest cells' centres, each taking the
   /// value of the leaf that holds it; periodic axes wrap, corners beyond a wall are left out:
   /// a zero-gradient value within half a cell of a wall, SimulationError beyond).

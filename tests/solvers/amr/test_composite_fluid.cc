@@ -24,6 +24,15 @@ AmrHierarchy::Criterion slab(double finestVoxel, double x0, double x1) {
   };
 }
 
+/// Refines the cells whose y-range comes within `band` of the walls y = 0 and y = 1 (the
+/// `refinement.walls` criterion of a case file: interfaces along the whole channel).
+AmrHierarchy::Criterion walls(double finestVoxel, double band) {
+  return [=](int level, const Coord3& c) {
+    const double s = finestVoxel * double(1 << level);
+    return c[1] * s < band || (c[1] + 1) * s > 1 - band;
+  };
+}
+
 struct Errors {
   double fine = 0, coarse = 0, all = 0;  // max error over the level-0 leaves / the others / all
   double divergence = 0;
@@ -39,11 +48,10 @@ std::array<BoundaryFace, 6> channelFaces() {
 }
 
 /// Steady Poiseuille flow between walls y = 0, 1 driven by g_x = 1 (nu = 0.1): u = 5 y (1 - y).
-/// n cells across; with levels = 2 the slab 0.25 <= x < 0.75 is fine, the rest coarse.
-Errors poiseuille(int n, int levels, double fineStart = 0.25, double fineEnd = 0.75) {
+/// n cells across (the finest); `refine` says which cells of levels >= 1 are refined.
+Errors poiseuille(int n, int levels, const AmrHierarchy::Criterion& refine) {
   const double h = 1.0 / n;
-  auto hier = AmrHierarchy::build({n, n, 4}, {true, false, true}, h, levels,
-                                  slab(h, fineStart, fineEnd));
+  auto hier = AmrHierarchy::build({n, n, 4}, {true, false, true}, h, levels, refine);
   CompositeFluidSettings s;
   s.faces = channelFaces();
   s.viscosity = 0.1;
@@ -106,8 +114,14 @@ Errors taylorGreen(int n, int levels) {
 
 }  // namespace
 
+/// The slab 0.25 <= x < 0.75 fine, the rest coarse: two interfaces across the flow.
+Errors poiseuilleSlab(int n, int levels) {
+  return poiseuille(n, levels, slab(1.0 / n, 0.25, 0.75));
+}
+
 TEST(CompositeFluid, PoiseuilleAcrossCoarseFineInterfaces) {
-  const Errors u16 = poiseuille(16, 1), u32 = poiseuille(32, 1), c32 = poiseuille(32, 2);
+  const Errors u16 = poiseuilleSlab(16, 1), u32 = poiseuilleSlab(32, 1),
+               c32 = poiseuilleSlab(32, 2);
   std::printf("Poiseuille (max |u - u_exact| / u_max)\n");
   std::printf("uniform 16: %.3e (%zu cells)\nuniform 32: %.3e (%zu cells)\n", u16.all, u16.cells,
               u32.all, u32.cells);
@@ -124,6 +138,21 @@ TEST(CompositeFluid, PoiseuilleAcrossCoarseFineInterfaces) {
   EXPECT_LT(c32.divergence, 1e-6);
   test::recordValidation("amr_poiseuille_slab", "max_error_over_uniform_coarse", allRatio, 1.0,
                          1.5, "1", allRatio < 1.5);
+}
+
+TEST(CompositeFluid, PoiseuilleRefinedAtTheWalls) {
+  // Refinement where a channel needs it: a band of 4 finest cells at each wall, coarser cells
+  // (2h, 4h) in the core; the interfaces run along the whole channel.
+  const double h = 1.0 / 32;
+  const Errors u16 = poiseuilleSlab(16, 1), u32 = poiseuilleSlab(32, 1);
+  const Errors c2 = poiseuille(32, 2, walls(h, 4 * h)), c3 = poiseuille(32, 3, walls(h, 4 * h));
+  std::printf("Poiseuille refined at the walls (band 4 h), max |u - u_exact| / u_max\n");
+  std::printf("uniform 16 / 32: %.3e / %.3e (%zu / %zu cells)\n", u16.all, u32.all, u16.cells,
+              u32.cells);
+  std::printf("2 levels: %.3e (%zu cells), 3 levels: %.3e (%zu cells); max div %.2e\n", c2.all,
+              c2.cells, c3.all, c3.cells, std::max(c2.divergence, c3.divergence));
+  std::printf("over uniform 32: %.2f (2 levels), %.2f (3 levels)\n", c2.all / u32.all,
+              c3.all / u32.all);
 }
 
 TEST(CompositeFluid, TaylorGreenAcrossCoarseFineInterfaces) {
