@@ -297,6 +297,44 @@ void CompositeFluid::advection(std::array<std::vector<double>, 3>& n) const {
   });
 }
 
+void CompositeFluid::viscousCorrectionOf(const std::vector<double>& v,
+                                         std::vector<double>& corr) const {
+  corr.assign(grid_->cellCount(), 0.0);
+  if (!s_.viscousCorrection) return;
+  const auto& faces = grid_->faces();
+  const AmrHierarchy& h = grid_->hierarchy();
+  // s along the axis from the coarse leaf into the fine ones, 0 at the face: the coarse centre
+  // at -hf (hf the fine leaves' edge), the fine leaf at hf / 2, the value behind it (its
+  // sibling, or the mean of 4 finer leaves) one face distance further. Serial: a fine leaf at
+  // an edge of the band is behind up to 3 coarse faces.
+  for (const size_t i : cfFaces_) {
+    const CompositeFace& f = faces[i];
+    const bool fineHi = f.nHi == 4;
+    const int64_t coarse = fineHi ? f.lo[0] : f.hi[0];
+    const double hf = halfSize(h, coarse);  // the coarse half-edge is the fine edge
+    const double s0 = -hf, s1 = 0.5 * hf;
+    const double fineMean = CompositeGrid::sideMean(f, fineHi, v);
+    const double shared = (fineMean - v[coarse]) / f.distance;  // A_v's, along s
+    const double area = 0.25 * f.area;
+    for (int q = 0; q < 4; ++q) {
+      const int64_t fine = fineHi ? f.hi[q] : f.lo[q];
+      const int64_t g = grid_->faceOf(size_t(fine), 2 * f.axis + (fineHi ? 1 : 0));
+      if (g < 0 || faces[g].box >= 0) continue;  // nothing behind: the two-point flux stays
+      const double s2 = s1 + faces[g].distance;
+      const double u0 = grid_->coarseValueAtFine(i, q, v), u1 = v[fine],
+                   u2 = CompositeGrid::sideMean(faces[g], fineHi, v);
+      // The quadratic's derivative at s = 0 (Lagrange form).
+      const double d0 = -(s1 + s2) / ((s0 - s1) * (s0 - s2)),
+                   d1 = -(s0 + s2) / ((s1 - s0) * (s1 - s2)),
+                   d2 = -(s0 + s1) / ((s2 - s0) * (s2 - s1));
+      const double delta = area * (d0 * u0 + d1 * u1 + d2 * u2 - shared);
+      // V lap u is the outward gradient flux: +s leaves the coarse leaf, -s the fine one.
+      corr[size_t(coarse)] += s_.viscosity * delta;
+      corr[size_t(fine)] -= s_.viscosity * delta;
+    }
+  }
+}
+
 void CompositeFluid::buildViscous(double dt) {
   if ((momentumSolver_ || momentum_.rows() > 0) && dt == operatorDt_) return;
   const auto& vol = grid_->volumes();
@@ -573,12 +611,13 @@ void CompositeFluid::step(double dt) {
   std::array<std::vector<double>, 3> uStar;
   momentumIterations_ = 0;
   for (int a = 0; a < 3; ++a) {
-    std::vector<double> au, rhs(n);
+    std::vector<double> au, rhs(n), corr;
     multiply(viscous_, u_[a], au);
+    viscousCorrectionOf(u_[a], corr);
     const double nu = s_.viscosity, g = s_.bodyForce[a];
     forEachIndex(n, [&](size_t c) {
       const double nab = alpha * adv[a][c] - beta * nPrev_[a][c];
-      rhs[c] = vol[c] / dt * u_[a][c] - 0.5 * nu * au[c] + nu * wallRhs_[a][c] +
+      rhs[c] = vol[c] / dt * u_[a][c] - 0.5 * nu * au[c] + nu * wallRhs_[a][c] + corr[c] +
                vol[c] * (g - gc[a][c] - nab + carry_[a][c]);
     });
     uStar[a] = u_[a];

@@ -57,6 +57,13 @@ struct CompositeFluidSettings {
   /// with the shared face's pressure gradient, so the pressure operator is unchanged (symmetric)
   /// and the coarse leaf sees their mean; each fine leaf sees its own.
   bool quarterVelocities = true;
+  /// The viscous flux through each quarter of a coarse-fine face from the quadratic along the
+  /// axis through the coarse value (moved sideways), the fine leaf and the value behind it,
+  /// instead of the two-point difference of A_v between the coarse centre and the fine mean
+  /// (first order at the face: the face is a fine cell from the one and half a cell from the
+  /// other). A_v stays symmetric for the implicit solve; the difference is added explicitly
+  /// from u^n (a deferred correction, exact at a steady state).
+  bool viscousCorrection = true;
   double pressureTolerance = 1e-9;
   double momentumTolerance = 1e-10;
   int maxIterations = 300;
@@ -170,6 +177,9 @@ class CompositeFluid {
   void project(std::vector<double>& ufStar, const std::vector<std::array<double, 4>>& dq,
                double dt, std::vector<double>& phi);
   void buildViscous(double dt);
+  /// corr = nu (the consistent viscous fluxes - those of A_v) summed per leaf, for component v
+  /// (viscousCorrection).
+  void viscousCorrectionOf(const std::vector<double>& v, std::vector<double>& corr) const;
 
   std::shared_ptr<const CompositeGrid> grid_;
   CompositeFluidSettings s_;

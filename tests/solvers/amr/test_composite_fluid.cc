@@ -131,13 +131,16 @@ TEST(CompositeFluid, PoiseuilleAcrossCoarseFineInterfaces) {
   std::printf("fine part / uniform 32 = %.2f (issue 8 asks 2), all / uniform 16 = %.2f\n",
               fineRatio, allRatio);
   // What the scheme achieves (docs/VALIDATION.md): the coarse half carries the same flow rate at
-  // its own resolution, so the fine half cannot reach the uniform fine grid's error (4.7x of
-  // it, the issue's 2x is not met); the whole composite stays within 1.5x of the uniform grid
-  // of its coarse spacing (measured 1.17): the interfaces add little of their own.
-  EXPECT_LT(allRatio, 1.5);
+  // its own resolution (the uniform grids' error is an offset of the whole profile, 4x larger
+  // at 16 than at 32), so the fine half cannot reach the uniform fine grid's error: measured
+  // 3.3x of it, the issue's 2x is not met with the interfaces across the flow (it is with the
+  // interfaces along it, PoiseuilleRefinedAtTheWalls). The interfaces add no error of their
+  // own: the whole composite is below the uniform coarse grid's error (0.84 of it; 1.41 with
+  // one shared velocity per coarse face and the two-point viscous flux there).
+  EXPECT_LT(allRatio, 1.0);
   EXPECT_LT(c32.divergence, 1e-6);
   test::recordValidation("amr_poiseuille_slab", "max_error_over_uniform_coarse", allRatio, 1.0,
-                         1.5, "1", allRatio < 1.5);
+                         1.0, "1", allRatio < 1.0);
 }
 
 TEST(CompositeFluid, PoiseuilleRefinedAtTheWalls) {
@@ -151,8 +154,18 @@ TEST(CompositeFluid, PoiseuilleRefinedAtTheWalls) {
               u32.cells);
   std::printf("2 levels: %.3e (%zu cells), 3 levels: %.3e (%zu cells); max div %.2e\n", c2.all,
               c2.cells, c3.all, c3.cells, std::max(c2.divergence, c3.divergence));
-  std::printf("over uniform 32: %.2f (2 levels), %.2f (3 levels)\n", c2.all / u32.all,
-              c3.all / u32.all);
+  const double r2 = c2.all / u32.all, r3 = c3.all / u32.all;
+  std::printf("over uniform 32: %.2f (2 levels), %.2f (3 levels)\n", r2, r3);
+  // Issue 8: within 2x of the uniform fine grid. The core's coarse cells are exact for the
+  // parabola (its second difference is), so all the error is the walls' (at the fine spacing)
+  // and the interfaces'. Measured 1.00 / 1.00; without the quadratic viscous flux through the
+  // coarse-fine faces the interfaces were first order there and the error was that of the
+  // coarsest level (4.0 / 16.0).
+  EXPECT_LT(r2, 2.0);
+  EXPECT_LT(r3, 2.0);
+  EXPECT_LT(std::max(c2.divergence, c3.divergence), 1e-6);
+  test::recordValidation("amr_poiseuille_walls", "max_error_over_uniform_fine_3_levels", r3, 1.0,
+                         2.0, "1", r3 < 2.0);
 }
 
 TEST(CompositeFluid, TaylorGreenAcrossCoarseFineInterfaces) {
@@ -171,18 +184,19 @@ TEST(CompositeFluid, TaylorGreenAcrossCoarseFineInterfaces) {
               "part / uniform 64 = %.1f\n",
               ratio, c64.all / u32.all, c64.fine / u64.all);
   EXPECT_GT(std::log2(u32.all / u64.all), 1.7);  // the scheme is second order on one level
-  // Across the interfaces the shared coarse face gives the 4 fine leaves behind it one normal
-  // velocity: first order there (the initial projection's error converges at order 1.1), so
-  // the composite error converges at 1.7-1.8 (16 -> 128 measured) while the uniform grid's does
-  // at 3 (superconvergent on this field): 3.1x the uniform coarse grid at 32/16, 7.4x at 64/32.
-  // Tested: order >= 1.5, and within 4x of the uniform coarse grid at 32/16.
-  EXPECT_GT(order, 1.5);
-  EXPECT_LT(ratio, 4.0);
+  // Half the box is coarse, and there the error is the coarse grid's (the uniform grid is
+  // superconvergent on this field, order 3, so the uniform fine grid's error is 8x smaller: the
+  // issue's 2x of it cannot be reached with the coarse half). What the interfaces must not do
+  // is add error of their own or lower the order: measured 1.23x the uniform coarse grid at
+  // 32/16 and order 2.1 (with one shared velocity per coarse face: 2.2x and order 1.77).
+  // Tested: order >= 1.8, and within 1.5x of the uniform coarse grid at 32/16.
+  EXPECT_GT(order, 1.8);
+  EXPECT_LT(ratio, 1.5);
   EXPECT_LT(c64.divergence, 1e-6);
-  test::recordValidation("amr_taylor_green_slab", "order_composite", order, 2.0, 0.5, "1",
-                         order > 1.5);
+  test::recordValidation("amr_taylor_green_slab", "order_composite", order, 2.0, 0.2, "1",
+                         order > 1.8);
   test::recordValidation("amr_taylor_green_slab", "max_error_over_uniform_coarse", ratio, 1.0,
-                         4.0, "1", ratio < 4.0);
+                         1.5, "1", ratio < 1.5);
 }
 
 TEST(CompositeFluid, RegridConservesMomentumAndProjects) {
