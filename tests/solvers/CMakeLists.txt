@@ -77,7 +77,7 @@ hfdib_add_test(NAME amr_composite_fluid LABEL validation TIMEOUT 300
   SOURCES amr/test_composite_fluid.cc LIBS hfdib_solvers)
 hfdib_add_test(NAME amr_adaptive_sphere LABEL validation TIMEOUT 600 FILTER "AdaptiveSphere.Re20"
   SOURCES amr/test_adaptive_sphere.cc LIBS hfdib_solvers)
-hfdib_add_test(NAME amr_adaptive_sphere LABEL long TIMEOUT 7200 FILTER "AdaptiveSphere.Re100"
+hfdib_add_test(NAME amr_adaptive_sphere LABEL long TIMEOUT 7200 FILTER "AdaptiveSphere.Re100*"
   SOURCES amr/test_adaptive_sphere.cc LIBS hfdib_solvers)
 hfdib_add_test(NAME amr_moving_sphere LABEL unit FILTER "MovingSphere.Indicator*:MovingSphere.Refuses*"
   SOURCES amr/test_moving_sphere.cc LIBS hfdib_solvers)

@@ -56,7 +56,21 @@ TEST(AdaptiveSphere, Re100) {
   c.reynolds = 100;
   c.endTime = 25;
   c.courant = 0.25;  // AB2 with van Leer: the uniform grid blew up at step 219 with 0.5
-  // Band 10 (1.25 D): within 1 % needs it at Re 100, and then the saving is 3.5x, not the
-  // issue's 5x (band 6: +2.3 % at 7.4x; band 8: +1.6 % at 4.9x; docs/VALIDATION.md).
-  compare("amr_sphere_re100", c, 3, 10, 3.0);
+  // Band 8 (1 D): +0.86 % at 4.9x fewer cells in this box (band 7: +1.03 % at 6.2x; band 10:
+  // +0.36 % at 3.5x; docs/VALIDATION.md). The box is 4 D wide (5 % blockage), so the band is
+  // most of the adaptive grid; Re100WideBox has the saving in a wider one.
+  compare("amr_sphere_re100", c, 3, 8, 4.5);
+}
+
+TEST(AdaptiveSphere, Re100WideBox) {
+  // The same sphere in a box 16 x 8 x 8 D (1.2 % blockage): the far field is where a uniform
+  // grid spends its cells. Measured: 3 levels, band 10: +0.32 % with 20x fewer cells (23 s
+  // against 516 s of steps); 4 levels, band 8: +1.61 % with 36x fewer (the 8 h leaves are too
+  // coarse for the wake).
+  FixedSphereCase c;
+  c.reynolds = 100;
+  c.endTime = 25;
+  c.courant = 0.25;
+  c.box = {16, 8, 8};
+  compare("amr_sphere_re100_wide", c, 3, 10, 5.0);
 }
