@@ -117,7 +117,8 @@ std::array<double, 4> CompositeFluid::quarterDeviation(size_t i,
   // Each quarter: the linear interpolation along the axis between its fine leaf (half a fine
   // cell from the face) and the coarse leaf's value moved sideways to that leaf's line (a fine
   // cell from it). The sideways offsets cancel over the 4, so their mean is the shared face's
-  // interpolation; the mean is taken off again so that the deviations sum to zero exactly.
+  // interpolation; the mean is taken off again so that the deviations sum to zero (to
+  // rounding).
   const CompositeFace& f = grid_->faces()[i];
   const bool fineHi = f.nHi == 4;
   const double dc = halfSize(grid_->hierarchy(), fineHi ? f.lo[0] : f.hi[0]), df = 0.5 * dc;
@@ -130,10 +131,6 @@ std::array<double, 4> CompositeFluid::quarterDeviation(size_t i,
   }
   for (double& x : v) x -= mean;
   return v;
-}
-
-double CompositeFluid::quarterVelocity(size_t i, int q) const {
-  return cfSlot_[i] >= 0 ? uf_[i] + dq_[cfSlot_[i]][q] : uf_[i];
 }
 
 void CompositeFluid::divergence(const std::vector<double>& uf,

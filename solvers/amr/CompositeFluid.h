@@ -11,9 +11,11 @@
 //     the coarse value moved sideways); Adams-Bashforth 2.
 //  2. Crank-Nicolson viscous predictor with the flux-form operator A_v (the pressure operator's
 //     faces, with walls and inlets as Dirichlet faces half a cell away and outlets as Neumann):
-//     (V/dt + nu A_v/2) u* = (V/dt - nu A_v/2) u^n + nu b_wall - V (AB2 N) + V (g - G_c p^n),
+//     (V/dt + nu A_v/2) u* = (V/dt - nu A_v/2) u^n + nu b_wall + C(u^n) - V (AB2 N)
+//                            + V (g - G_c p^n),
 //     symmetric positive definite, solved by Jacobi-preconditioned CG (or MGPCG over the levels,
-//     CompositeFluidSettings::momentumMultigrid).
+//     CompositeFluidSettings::momentumMultigrid). C is the explicit correction of A_v's
+//     coarse-fine fluxes to the quadratic ones (viscousCorrection).
 //  3. u_f* = I(u* + dt G_c p^n) - dt G_f p^n (I: face interpolation; inlets and walls take their
 //     given normal velocity), A phi = -D u_f* / dt, u_f = u_f* - dt G_f phi,
 //     u^(n+1)_c = u*_c - dt G_c phi, p^(n+1) = p^n + phi (incremental pressure).
@@ -94,9 +96,6 @@ class CompositeFluid {
   const std::array<std::vector<double>, 3>& velocity() const { return u_; }
   /// The normal velocity per face; at a coarse-fine face the mean of its 4 quarters.
   const std::vector<double>& faceVelocity() const { return uf_; }
-  /// The normal velocity through the quarter of face i behind its fine leaf q (0..3), for a
-  /// coarse-fine face i; faceVelocity()[i] for the others.
-  double quarterVelocity(size_t i, int q) const;
   const std::vector<double>& pressure() const { return p_; }
   const CompositeGrid& grid() const { return *grid_; }
 
