@@ -24,6 +24,14 @@ double interpolate(const AmrHierarchy& h, const CompositeFace& f, const std::vec
          (dl + dh);
 }
 
+/// The linear interpolation along the axis to a quarter of a coarse-fine face, between the
+/// coarse value moved to the fine leaf's line (its centre dc from the face) and the fine leaf's
+/// (dc / 2 from it).
+double quarterInterpolation(double dc, double coarse, double fine) {
+  const double df = 0.5 * dc;
+  return (df * coarse + dc * fine) / (dc + df);
+}
+
 }  // namespace
 
 CompositeFluid::~CompositeFluid() = default;
@@ -121,12 +129,12 @@ std::array<double, 4> CompositeFluid::quarterDeviation(size_t i,
   // rounding).
   const CompositeFace& f = grid_->faces()[i];
   const bool fineHi = f.nHi == 4;
-  const double dc = halfSize(grid_->hierarchy(), fineHi ? f.lo[0] : f.hi[0]), df = 0.5 * dc;
+  const double dc = halfSize(grid_->hierarchy(), fineHi ? f.lo[0] : f.hi[0]);
   std::array<double, 4> v;
   double mean = 0;
   for (int q = 0; q < 4; ++q) {
     const int64_t fine = fineHi ? f.hi[q] : f.lo[q];
-    v[q] = (df * grid_->coarseValueAtFine(i, q, ua) + dc * ua[fine]) / (dc + df);
+    v[q] = quarterInterpolation(dc, grid_->coarseValueAtFine(i, q, ua), ua[fine]);
     mean += 0.25 * v[q];
   }
   for (double& x : v) x -= mean;
@@ -216,14 +224,14 @@ void CompositeFluid::coarseFineValues(size_t i, const std::array<double, 4>& flu
   const CompositeFace& f = grid_->faces()[i];
   const bool fineHi = f.nHi == 4;
   const int64_t coarse = fineHi ? f.lo[0] : f.hi[0];
-  const double dc = halfSize(grid_->hierarchy(), coarse), df = 0.5 * dc;
+  const double dc = halfSize(grid_->hierarchy(), coarse);
   for (int k = 0; k < 4; ++k) {
     const bool upIsLo = flux[k] > 0;
     const bool fromCoarse = upIsLo == fineHi;  // the flux leaves the coarse leaf
     const int64_t fine = fineHi ? f.hi[k] : f.lo[k];
     const double uc = grid_->coarseValueAtFine(i, k, u_[a]), uf = u_[a][fine];
     if (mode == Advection::Central) {
-      v[k] = (df * uc + dc * uf) / (dc + df);
+      v[k] = quarterInterpolation(dc, uc, uf);
       continue;
     }
     const double up = fromCoarse ? uc : uf, down = fromCoarse ? uf : uc;

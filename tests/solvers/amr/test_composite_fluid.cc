@@ -112,12 +112,12 @@ Errors taylorGreen(int n, int levels) {
   return e;
 }
 
-}  // namespace
-
 /// The slab 0.25 <= x < 0.75 fine, the rest coarse: two interfaces across the flow.
 Errors poiseuilleSlab(int n, int levels) {
   return poiseuille(n, levels, slab(1.0 / n, 0.25, 0.75));
 }
+
+}  // namespace
 
 TEST(CompositeFluid, PoiseuilleAcrossCoarseFineInterfaces) {
   const Errors u16 = poiseuilleSlab(16, 1), u32 = poiseuilleSlab(32, 1),
