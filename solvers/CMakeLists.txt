@@ -7,10 +7,14 @@ add_library(hfdib_solvers
   amr/CompositeGrid.cc
   amr/CompositeMultigrid.cc
   amr/CompositeFluid.cc
+  amr/CompositeFluidForcing.cc
+  amr/CompositeFluidRegrid.cc
   amr/FixedSphereCase.cc
   amr/MovingSphere.cc
   amr/SettlingSphereCase.cc
   amr/AdaptiveRun.cc
+  amr/AdaptiveCoupledRun.cc
+  amr/CompositeBodies.cc
   amr/Regrid.cc
   coupling/ImmersedBoundary.cc
   coupling/ImplicitUpdate.cc
@@ -19,6 +23,7 @@ add_library(hfdib_solvers
   coupling/CoupledSystem.cc
   RunLoop.cc
   RunOutput.cc
+  BodySeries.cc
   CoupledRun.cc
   rheology/Rheometer.cc
   rheology/Seeding.cc

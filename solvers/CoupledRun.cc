@@ -16,6 +16,7 @@
 #include "engine/RunControl.h"
 #include "engine/Version.h"
 #include "solvers/RunLoop.h"
+#include "solvers/BodySeries.h"
 #include "solvers/RunOutput.h"
 #include "solvers/coupling/CoupledSystem.h"
 #include "solvers/dem/DemCase.h"
@@ -115,29 +116,14 @@ dem::LubricationOptions lubricationOptions(const ParameterSet& p, double viscosi
 }
 
 namespace {
-
-struct CouplingControl {
-  double maxBodyCells = 0.5;
-  double relaxationFraction = 0.25;
-};
-
-/// A coupled case, built and checked. Destroyed in reverse order: the coupling first.
-struct CoupledRun {
-  FluidCase fc;
-  TimeControl tc;
-  OutputControl oc;
-  CouplingControl cc;
-  std::unique_ptr<dem::DemCase> dem;
-  std::unique_ptr<FluidSolver> fluid;
-  std::unique_ptr<coupling::CoupledSystem> coupled;
-  double maxAcceleration = 0;  ///< largest buoyancy-reduced gravity of a free body, m/s^2
-};
-
 /// "case.toml:12: " where a key was set, or "".
 std::string at(const ParameterSet& p, const std::string& key) {
   const std::string o = p.origin(key);
   return o.empty() ? "" : o + ": ";
 }
+}  // namespace
+
+namespace detail {
 
 /// The coupling's messages name bodies by index ("body 3"); this names them by their table
 /// ("body.ball", "pour.grains[3]"), with where the body was given in front and the keys of the
@@ -171,9 +157,8 @@ void checkNoFluidGravity(const ParameterSet& p, const FluidCase& fc) {
                                f[0], f[1], f[2], along, g[0], g[1], g[2]));
 }
 
-/// Shapes at the coupling resolution (voxel h/2, band 2 h), at least 2 fluid cells across.
-dem::ShapeResolution couplingShapes(double h) {
-  return [h](double smallest) {
+dem::ShapeResolution couplingShapes(double h, double bandCells) {
+  return [h, bandCells](double smallest) {
     const double across = smallest / h;
     if (!(across >= 2))
       throw InputError(fmt::format(
@@ -181,14 +166,22 @@ dem::ShapeResolution couplingShapes(double h) {
           "at least 2 cells across (6 or more for its drag, docs/VALIDATION.md): refine "
           "domain.cells or enlarge the shape",
           smallest, across, h));
-    return coupling::couplingResolution(across);
+    LevelSetResolution res = coupling::couplingResolution(across);
+    res.halfWidthVoxels = std::max(res.halfWidthVoxels, 2 * bandCells);  // voxels of h / 2
+    return res;
   };
 }
 
+double travelLimitedStep(double v, double a, double reach) {
+  // v t + a t^2 / 2 = reach, in the form without cancellation (also for a = 0).
+  const double denominator = v + std::sqrt(v * v + 2 * a * reach);
+  return denominator > 0 ? 2 * reach / denominator : 1e300;
+}
+
 /// Every shape's band covers the cell half-diagonal; every body starts inside the fluid box.
-void checkGeometry(const ParameterSet& p, const CoupledRun& r) {
-  const double h = r.fc.voxelSize, reach = 0.5 * std::sqrt(3.0) * h;
-  const dem::DemSystem& dem = r.dem->system();
+void checkCoupledGeometry(const ParameterSet& p, const FluidCase& fc, const dem::DemCase& dc) {
+  const double h = fc.voxelSize, reach = 0.5 * std::sqrt(3.0) * h;
+  const dem::DemSystem& dem = dc.system();
   for (const dem::ContactShape& s : dem.shapes())
     if (s.levelSet.halfWidth() < reach) {
       const std::string o = p.groupOrigin("shape", s.name);
@@ -201,12 +194,12 @@ void checkGeometry(const ParameterSet& p, const CoupledRun& r) {
   for (size_t i = 0; i < dem.bodies().size(); ++i) {
     const Vec3& x = dem.bodies()[i].state.position;
     for (int a = 0; a < 3; ++a)
-      if (!(x[a] > 0 && x[a] < r.fc.cells[a] * h))
+      if (!(x[a] > 0 && x[a] < fc.cells[a] * h))
         throw InputError(fmt::format(
             "{}{}: its centre [{}, {}, {}] m is outside the fluid box [0, {}] x [0, {}] x [0, {}] m "
             "(domain.size)",
-            r.dem->bodies()[i].where, r.dem->bodies()[i].name, x[0], x[1], x[2],
-            r.fc.cells[0] * h, r.fc.cells[1] * h, r.fc.cells[2] * h));
+            dc.bodies()[i].where, dc.bodies()[i].name, x[0], x[1], x[2],
+            fc.cells[0] * h, fc.cells[1] * h, fc.cells[2] * h));
   }
 }
 
@@ -220,6 +213,28 @@ double reducedGravity(const dem::DemSystem& dem, double rhoF) {
   return a;
 }
 
+}  // namespace detail
+
+namespace {
+
+struct CouplingControl {
+  double maxBodyCells = 0.5;
+  double relaxationFraction = 0.25;
+};
+
+/// A coupled case, built and checked. Destroyed in reverse order: the coupling first.
+struct CoupledRun {
+  FluidCase fc;
+  TimeControl tc;
+  OutputControl oc;
+  CouplingControl cc;
+  std::unique_ptr<dem::DemCase> dem;
+  std::unique_ptr<FluidSolver> fluid;
+  std::unique_ptr<coupling::CoupledSystem> coupled;
+  double maxAcceleration = 0;  ///< largest buoyancy-reduced gravity of a free body, m/s^2
+};
+
+
 CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
                            const CoupledRunHooks& hooks) {
   CoupledRun r;
@@ -229,9 +244,9 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
   r.cc = {p.getReal("coupling.max_body_cells"), p.getReal("coupling.relaxation_fraction")};
   if (r.tc.endTime <= 0 && r.tc.maxSteps == 0)
     throw InputError("time.end = 0 and time.max_steps = 0: nothing to run");
-  checkNoFluidGravity(p, r.fc);
+  detail::checkNoFluidGravity(p, r.fc);
   r.dem = std::make_unique<dem::DemCase>(p, fs::path(options.caseSource).parent_path().string(),
-                                         couplingShapes(r.fc.voxelSize));
+                                         detail::couplingShapes(r.fc.voxelSize));
   // Sub-grid lubrication: solved with the bodies' equations under the implicit update
   // (CoupledSystem::setLubrication), in the DEM's sub-steps under the explicit one.
   const bool implicit = p.getString("coupling.body_update") == "implicit";
@@ -246,7 +261,7 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
                                  at(p, "coupling.lubrication_tangential")));
   if (!implicit) r.dem->system().setLubrication(lubrication);
   if (hooks.placeBodies) hooks.placeBodies(*r.dem);
-  checkGeometry(p, r);
+  detail::checkCoupledGeometry(p, r.fc, *r.dem);
   if (p.getBool("coupling.static_cells_inactive")) {
     std::vector<coupling::ImmersedBody> fixed;
     const dem::DemSystem& dem = r.dem->system();
@@ -276,7 +291,7 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
         "times for coupling.body_update = \"{}\" (docs/VALIDATION.md)",
         at(p, "coupling.relaxation_fraction"), r.cc.relaxationFraction,
         r.coupled->maxStepOverRelaxation(), p.getString("coupling.body_update")));
-  r.maxAcceleration = reducedGravity(r.dem->system(), r.fc.density);
+  r.maxAcceleration = detail::reducedGravity(r.dem->system(), r.fc.density);
   return r;
 }
 
@@ -288,9 +303,7 @@ double coupledTimeStep(const CoupledRun& r, const Vec3d& maxVel) {
   if (r.tc.dtFixed > 0) return dt;
   const double h = r.fc.voxelSize, reach = r.cc.maxBodyCells * h;
   const double v = r.coupled->bodyCourant(1.0) * h, a = r.maxAcceleration;
-  // v t + a t^2 / 2 = reach, in the form without cancellation (also for a = 0).
-  const double denominator = v + std::sqrt(v * v + 2 * a * reach);
-  const double travel = denominator > 0 ? 2 * reach / denominator : 1e300;
+  const double travel = detail::travelLimitedStep(v, a, reach);
   return stepBeforeEnd(
       std::min({dt, travel, r.cc.relaxationFraction * r.coupled->minRelaxationTime()}),
       r.tc.endTime - r.fluid->time());
@@ -302,12 +315,12 @@ void checkStabilityUpFront(const ParameterSet& p, const CoupledRun& r, double dt
   try {
     r.coupled->checkStability(dt);
   } catch (const InputError& e) {
-    throw InputError(nameBodies(e.what(), *r.dem, true));
+    throw InputError(detail::nameBodies(e.what(), *r.dem, true));
   } catch (const SimulationError& e) {
     if (r.tc.dtFixed <= 0) throw;
     throw InputError(at(p, "time.dt_fixed") +
                      fmt::format("time.dt_fixed = {} s: {}", r.tc.dtFixed,
-                                 nameBodies(e.what(), *r.dem, false)));
+                                 detail::nameBodies(e.what(), *r.dem, false)));
   }
 }
 
@@ -335,38 +348,6 @@ void logSetup(const ParameterSet& p, const CoupledRun& r) {
     logger().warn("output.scene_vdb is not written by coupled runs (the fields' `solid` grid "
                   "shows the bodies)");
 }
-
-/// bodies.csv: one row per body per output step.
-class BodySeries {
- public:
-  explicit BodySeries(const std::string& path)
-      : csv_(path, {"time", "id", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx",
-                    "wy", "wz", "hydro_fx", "hydro_fy", "hydro_fz", "hydro_tx", "hydro_ty",
-                    "hydro_tz", "contact_fx", "contact_fy", "contact_fz", "contact_tx",
-                    "contact_ty", "contact_tz"}) {}
-  void append(double time, const dem::DemSystem& dem,
-              const std::vector<coupling::HydroLoad>& loads) {
-    for (size_t i = 0; i < dem.bodies().size(); ++i) {
-      const dem::RigidBody& b = dem.bodies()[i];
-      const dem::Quat& q = b.state.orientation;
-      const coupling::HydroLoad load = i < loads.size() ? loads[i] : coupling::HydroLoad{};
-      std::vector<double> row{time, double(i)};
-      auto put = [&row](const Vec3& v) { row.insert(row.end(), {v.x(), v.y(), v.z()}); };
-      put(b.state.position);
-      row.insert(row.end(), {q.w(), q.x(), q.y(), q.z()});
-      put(b.state.velocity);
-      put(b.angularVelocity());
-      put(load.force);
-      put(load.torque);
-      put(dem.contactForces()[i]);
-      put(dem.contactTorques()[i]);
-      csv_.append(row);
-    }
-  }
-
- private:
-  CsvSeries csv_;
-};
 
 /// Solid fraction per cell: the mean of the indicator lambda over the cell's six faces (faces
 /// covered by the last fluid step's indicator), capped at 1 where bodies touch.
@@ -420,7 +401,7 @@ int stepChecked(CoupledRun& r, double dt, const std::string& lastGood) {
   } catch (const SimulationError& e) {
     throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "
                                       "Reduce time.cfl, coupling.max_body_cells or time.dt_fixed.",
-                                      nameBodies(e.what(), *r.dem, false), fluid.time(),
+                                      detail::nameBodies(e.what(), *r.dem, false), fluid.time(),
                                       lastGood));
   }
   std::string badField;
@@ -440,7 +421,7 @@ RunSummary runLoop(CoupledRun& r, const RunOptions& options, const CoupledRunHoo
   const TimeControl& tc = r.tc;
   detail::SeriesWriter series(dir + "/series.csv", r.fc, false, {"body_courant", "dem_substeps"});
   detail::SnapshotWriter snapshots(dir, r.oc);
-  BodySeries bodies(dir + "/bodies.csv");
+  detail::BodySeries bodies(dir + "/bodies.csv");
   r.dem->writeBodyNames(dir);
   bodies.append(fluid.time(), dem, r.coupled->hydroLoads());
   ProgressReporter progress(tc.endTime);

@@ -11,6 +11,8 @@
 
 #include "engine/Parameters.h"
 #include "solvers/Simulation.h"
+#include "solvers/dem/DemCase.h"
+#include "solvers/fluid/FluidCase.h"
 #include "solvers/dem/Lubrication.h"
 
 namespace hfdib {
@@ -47,6 +49,30 @@ void declareCoupledParameters(ParameterSet& params);
 /// not coupling.lubrication is on: what a coupled run applies when it is.
 dem::LubricationOptions lubricationOptions(const ParameterSet& params, double viscosity,
                                            double voxelSize);
+
+namespace detail {
+/// Shared with the adaptive-grid coupled run (solvers/amr/AdaptiveCoupledRun.cc).
+
+/// The DEM shapes' level sets for fluid cells of h: voxel h/2, a narrow band of
+/// max(2 h, bandCells h) (the coupling needs the cell half-diagonal; the adaptive grid's
+/// refinement reads the distance further out), at least 2 fluid cells across (InputError).
+dem::ShapeResolution couplingShapes(double h, double bandCells = 2);
+/// InputError when fluid.body_force has a component along dem.gravity (gravity acts on the
+/// bodies only: their weight and the buoyancy).
+void checkNoFluidGravity(const ParameterSet& p, const FluidCase& fc);
+/// InputError when a shape's band is narrower than the cell half-diagonal or a body's centre
+/// lies outside the fluid box.
+void checkCoupledGeometry(const ParameterSet& p, const FluidCase& fc, const dem::DemCase& dc);
+/// The coupling's messages name bodies by index ("body 3"); this names them by their table
+/// ("body.ball", "pour.grains[3]"), with where the body was given in front and the keys of the
+/// densities at the end if withWhere.
+std::string nameBodies(const std::string& message, const dem::DemCase& dc, bool withWhere);
+/// The longest step t over which a body at speed v under acceleration a travels at most
+/// `reach`: v t + a t^2 / 2 = reach (1e300 when v = a = 0).
+double travelLimitedStep(double v, double a, double reach);
+/// The largest buoyancy-reduced gravity |1 - rho_f / rho_p| |g| of a free body, m/s^2.
+double reducedGravity(const dem::DemSystem& dem, double rhoF);
+}  // namespace detail
 
 /// Runs a coupled case. Throws InputError (bad case: also a body lighter than the fluid, a fixed
 /// step above the coupling's stability limit, a body outside the fluid box), SimulationError

@@ -17,6 +17,7 @@
 #include "solvers/rheology/Rheometer.h"
 #include "solvers/RunLoop.h"
 #include "solvers/RunOutput.h"
+#include "solvers/amr/AdaptiveCoupledRun.h"
 #include "solvers/amr/AdaptiveRun.h"
 #include "solvers/dem/DemCase.h"
 #include "solvers/fluid/FluidSolver.h"
@@ -127,13 +128,16 @@ RunSummary runDemCase(const ParameterSet& params, const RunOptions& options) {
 }  // namespace
 
 RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
-  if (adaptiveRequested(params) && params.getString("case.solver") != "fluid")
+  const std::string kind = params.getString("case.solver");
+  if (adaptiveRequested(params) && kind != "fluid" && kind != "coupled")
     throw InputError(fmt::format(
-        "refinement.levels = {} with case.solver = \"{}\": the adaptive grid runs fluid cases "
-        "only so far (case.solver = \"fluid\"; docs/ADAPTIVE.md)",
-        params.getInt("refinement.levels"), params.getString("case.solver")));
-  if (params.getString("case.solver") == "dem") return runDemCase(params, options);
-  if (params.getString("case.solver") == "coupled") return runCoupledCase(params, options);
+        "refinement.levels = {} with case.solver = \"{}\": the adaptive grid runs fluid and "
+        "coupled cases (docs/ADAPTIVE.md)",
+        params.getInt("refinement.levels"), kind));
+  if (kind == "dem") return runDemCase(params, options);
+  if (kind == "coupled")
+    return adaptiveRequested(params) ? runAdaptiveCoupledCase(params, options)
+                                     : runCoupledCase(params, options);
   if (params.getString("case.solver") == "rheology")
     return rheology::runRheometerCase(params, options);
   if (adaptiveRequested(params)) return runAdaptiveCase(params, options);

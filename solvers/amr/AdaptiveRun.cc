@@ -12,6 +12,7 @@
 #include "engine/RunControl.h"
 #include "engine/Version.h"
 #include "solvers/RunOutput.h"
+#include "solvers/amr/AdaptiveRunParts.h"
 #include "solvers/amr/CompositeFluid.h"
 #include "solvers/amr/Regrid.h"
 #include "solvers/fluid/ParallelOps.h"
@@ -39,15 +40,24 @@ void declareRefinementParameters(ParameterSet& p) {
                 "moved onto it (conservatively, then projected). 0: off.");
   p.declareInt("refinement.regrid_every", 10, 1, 1000000, "steps",
                "Steps between regrids when refinement.vorticity > 0.");
+  p.declareBool("refinement.bodies", true,
+                "Coupled runs (case.solver = \"coupled\"): refine a band of "
+                "refinement.band_cells around every body's surface, following the bodies: the grid "
+                "is rebuilt when a surface point may have moved refinement.buffer_cells.");
+  p.declareReal("refinement.buffer_cells", 2, 0.25, 64, "cells",
+                "Coupled runs: the finest level covers band_cells + buffer_cells around each "
+                "body at a regrid, and the next regrid comes when a surface point may have moved "
+                "buffer_cells (finest cells), so no body leaves its band of band_cells.");
 }
 
 bool adaptiveRequested(const ParameterSet& params) {
   return params.getInt("refinement.levels") > 1;
 }
 
-namespace {
+namespace adaptive {
 
-AmrHierarchy::Criterion criterionFromParameters(const ParameterSet& params, const FluidCase& fc) {
+AmrHierarchy::Criterion criterionFromParameters(const ParameterSet& params, const FluidCase& fc,
+                                                bool bodiesRefined) {
   const double h = fc.voxelSize, band = params.getReal("refinement.band_cells") * h;
   const Vec3d lo = params.getVec3("refinement.box_lo"), hi = params.getVec3("refinement.box_hi");
   const bool box = hi[0] > lo[0] && hi[1] > lo[1] && hi[2] > lo[2];
@@ -58,7 +68,7 @@ AmrHierarchy::Criterion criterionFromParameters(const ParameterSet& params, cons
       wall[f] = fc.faces[f].type == BoundaryType::Wall || fc.faces[f].type == BoundaryType::Inlet;
       anyWall = anyWall || wall[f];
     }
-  if (!box && !anyWall && params.getReal("refinement.vorticity") <= 0)
+  if (!box && !anyWall && params.getReal("refinement.vorticity") <= 0 && !bodiesRefined)
     throw InputError(fmt::format(
         "refinement.levels = {} but nothing is refined: set refinement.walls = true (with "
         "no-slip walls or inlets in the box), a refinement.box_lo < refinement.box_hi or "
@@ -87,10 +97,6 @@ std::array<BoundaryType, 6> types(const FluidCase& fc) {
   for (int f = 0; f < 6; ++f) t[f] = fc.faces[f].type;
   return t;
 }
-
-}  // namespace
-
-namespace {
 
 CompositeFluidSettings settingsFromCase(const FluidCase& fc) {
   CompositeFluidSettings s;
@@ -126,8 +132,6 @@ Vec3d maxSpeeds(const CompositeFluid& fluid) {
   return m;
 }
 
-/// The uniform solver's rule on the finest cells: time.cfl on the sum of the largest speeds
-/// (the boundary speeds included), time.diffusion_max, time.dt_max, or time.dt_fixed.
 double timeStep(const TimeControl& tc, const FluidCase& fc, const Vec3d& m, double timeLeft) {
   double dt = tc.dtFixed;
   if (dt <= 0) {
@@ -153,12 +157,14 @@ double kineticEnergy(const CompositeFluid& fluid, double density) {
 }
 
 std::string writeFields(const CompositeFluid& fluid, const FluidCase& fc, const std::string& dir,
-                        int& snapshot) {
+                        int& snapshot, const std::vector<ScalarFieldRef>& extra) {
   const std::string path = fmt::format("{}/fields_{:05d}.vdb", dir, snapshot++);
   std::vector<double> p = fluid.pressure();
   for (double& v : p) v *= fc.density;
   const auto& u = fluid.velocity();
-  writeAmrVdb(path, fluid.grid().hierarchy(), {{"pressure", &p}},
+  std::vector<ScalarFieldRef> scalars{{"pressure", &p}};
+  scalars.insert(scalars.end(), extra.begin(), extra.end());
+  writeAmrVdb(path, fluid.grid().hierarchy(), scalars,
               {{"velocity", {&u[0], &u[1], &u[2]}}});
   return path;
 }
@@ -194,7 +200,9 @@ void checkCase(const ParameterSet& params, const RunOptions& options, const Flui
           fc.cells[0], fc.cells[1], fc.cells[2], levels, unit, fc.cells[a], "xyz"[a]));
 }
 
-}  // namespace
+}  // namespace adaptive
+
+using namespace adaptive;
 
 RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options) {
   const FluidCase fc = fluidCaseFromParameters(params);
@@ -205,7 +213,7 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
   logger().info("HFDIB-VDB {} | case {} | adaptive grid, {} levels", HFDIB_VERSION,
                 options.caseSource, levels);
   const std::array<bool, 3> periodic{fc.periodic(0), fc.periodic(1), fc.periodic(2)};
-  const auto staticCriterion = criterionFromParameters(params, fc);
+  const auto staticCriterion = criterionFromParameters(params, fc, false);
   auto hier = AmrHierarchy::build(fc.cells, periodic, fc.voxelSize, levels, staticCriterion);
   auto grid = std::make_shared<CompositeGrid>(hier, types(fc));
   auto fluidPtr = std::make_unique<CompositeFluid>(grid, settingsFromCase(fc));

@@ -118,6 +118,14 @@ class CompositeFluid {
   /// for a moving body's torque. It leaves out the carried source of leaves no longer forced
   /// (in forcingRate()), a thin shell the body has just left.
   const std::vector<Vec3d>& forcingPerLeaf() const { return forcedRate_; }
+  /// That thin shell: each leaf whose carried source acted in the last step's predictor but
+  /// which was not forced in it, with V s (m^4/s^2). forcingRate() = the sum of
+  /// forcingPerLeaf() and of these. For several bodies, each takes back its own leaves'.
+  struct ReleasedLeaf {
+    int64_t leaf = -1;
+    Vec3d rate{0, 0, 0};
+  };
+  const std::vector<ReleasedLeaf>& releasedPerLeaf() const { return released_; }
 
   /// Face velocities from the centred ones, projected; the centred ones corrected.
   void projectInitial();
@@ -206,6 +214,7 @@ class CompositeFluid {
   std::vector<Vec3d> forcedRate_;
   std::array<std::vector<double>, 3> carry_;  // s per leaf (m/s^2), non-zero on carriedLeaves_
   std::vector<int64_t> carriedLeaves_;
+  std::vector<ReleasedLeaf> released_;
   Vec3d forcingRate_{0, 0, 0};
   double time_ = 0, dtPrev_ = 0;
   int steps_ = 0, pressureIterations_ = 0, momentumIterations_ = 0;

@@ -49,6 +49,7 @@ class DemCase {
   ~DemCase();
 
   DemSystem& system() { return *system_; }
+  const DemSystem& system() const { return *system_; }
   const std::vector<DemBodyInfo>& bodies() const { return info_; }
   /// The DEM step used by run(), s.
   double timeStep() const { return dt_; }

@@ -198,6 +198,18 @@ add_test(NAME app_adaptive_cavity COMMAND bash -c "set -e; rm -rf ${OUT}/adaptiv
 set_tests_properties(app_adaptive_cavity PROPERTIES LABELS app TIMEOUT 120)
 hfdib_app_test(adaptive_not_divisible 2 "domain.cells = \\[18, 16, 8\\]: with refinement.levels = 3 each count must be a multiple of 2\\^\\(levels - 1\\) = 4" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=3 --set refinement.walls=true --set domain.cells=[18,16,8] --set domain.size=[1.125,1,0.5])
 hfdib_app_test(adaptive_nothing_refined 2 "refinement.levels = 2 but nothing is refined" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=2)
-hfdib_app_test(adaptive_coupled_refused 2 "the adaptive grid runs fluid cases only" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2)
+hfdib_app_test(adaptive_dem_refused 2 "refinement.levels = 2 with case.solver = \"dem\": the adaptive grid runs fluid and coupled cases" run ${CASES}/dem_drop.toml -o @OUT@ --set refinement.levels=2)
+# Coupled runs on the adaptive grid (solvers/amr/AdaptiveCoupledRun.h): the tiny settling sphere
+# on 2 levels, with the checks of the uniform run, and what the adaptive coupling refuses.
+add_test(NAME app_coupled_adaptive COMMAND bash -c "set -e; rm -rf ${OUT}/coupled_adaptive; mkdir -p ${OUT}; \
+  ${HFDIB_BIN} run ${CASES}/coupled_tiny.toml -o ${OUT}/coupled_adaptive --set refinement.levels=2 --threads 1 2>&1 | tee ${OUT}/coupled_adaptive.log; \
+  grep -q 'coupled, adaptive grid, 2 levels' ${OUT}/coupled_adaptive.log; grep -q 'done: 5 steps' ${OUT}/coupled_adaptive.log; \
+  python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_coupled.py ${OUT}/coupled_adaptive 5 1120 960 9.81 adaptive; \
+  vdb_print ${OUT}/coupled_adaptive/fields_00000.vdb | grep -q solid_level0; echo PASS")
+set_tests_properties(app_coupled_adaptive PROPERTIES LABELS app TIMEOUT 120)
+hfdib_app_test(coupled_adaptive_periodic 2 "boundary.x_min.type = \"periodic\": the coupled run on the adaptive grid" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --set boundary.x_min.type=periodic --set boundary.x_max.type=periodic)
+hfdib_app_test(coupled_adaptive_implicit 2 "coupling.body_update = \"implicit\": the adaptive grid \\(refinement.levels > 1\\) has the explicit update only" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --set coupling.body_update=implicit)
+hfdib_app_test(coupled_adaptive_light_body 2 "coupled_tiny.toml:[0-9]+: body.ball: density ratio rho_p / rho_f = 0.9375: on the adaptive grid" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --set material.nylon.density=900)
+hfdib_app_test(coupled_adaptive_dry_run 0 "dry run: case is valid; 1 bodies, [0-9]+ leaves, first time step" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --dry-run)
 hfdib_app_test(adaptive_levels_range 2 "key 'refinement.levels' = 7 is out of range; allowed: \\[1, 6\\]" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=7)
 hfdib_app_test(adaptive_vorticity_regrid 0 "[0-9]+ regrids \\(every 5 steps on \\|curl u\\| > 2 1/s\\)" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=3 --set refinement.vorticity=2 --set refinement.regrid_every=5 --set domain.cells=[16,16,8])

@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
-"""check_coupled.py OUTDIR STEPS RHO_P RHO_F G: checks the bodies.csv of a coupled run of one
+"""check_coupled.py OUTDIR STEPS RHO_P RHO_F G [adaptive]: checks the bodies.csv of a coupled run of one
 sphere released at rest (tests/app/cases/coupled_tiny.toml).
 
 - bodies.csv has the documented header and one row per body at t = 0 and after every step;
 - the sphere sinks: z decreases and vz < 0 after the first step (it is heavier than the fluid);
 - an independent bound: released from rest, it is never faster than a drag-free body with the
   buoyancy-reduced gravity, |vz| <= (1 - rho_f / rho_p) g t (drag and added mass only slow it);
-- series.csv has a row per step, and the fields snapshot holds the solid fraction grid."""
+- series.csv has a row per step, and the fields snapshot holds the solid fraction grid (adaptive:
+  the run writes VDB only; the caller checks its grids with vdb_print)."""
 import csv
 import os
 import sys
@@ -37,8 +38,9 @@ def main():
     series = list(csv.DictReader(open(os.path.join(out, "series.csv"))))
     assert len(series) == steps, f"series.csv: {len(series)} rows"
     assert "body_courant" in series[0] and "dem_substeps" in series[0]
-    xmf = open(os.path.join(out, "fields_00000.xmf")).read()
-    assert 'Attribute Name="solid"' in xmf, "no solid fraction in the fields"
+    if sys.argv[6:7] != ["adaptive"]:
+        xmf = open(os.path.join(out, "fields_00000.xmf")).read()
+        assert 'Attribute Name="solid"' in xmf, "no solid fraction in the fields"
     assert os.path.getsize(os.path.join(out, "fields_00000.vdb")) > 0
     print(f"coupled run OK: z {z[0]:.5f} -> {z[-1]:.5f} m, vz {vz[-1]:.5f} m/s at t = {t[-1]:.4f} s "
           f"(bound {-bound * t[-1]:.5f})")

@@ -87,6 +87,11 @@ hfdib_add_test(NAME amr_moving_sphere LABEL long TIMEOUT 7200 FILTER "AdaptiveSe
   SOURCES amr/test_moving_sphere.cc LIBS hfdib_solvers)
 hfdib_add_test(NAME amr_composite_cavity LABEL validation TIMEOUT 600
   SOURCES amr/test_composite_cavity.cc LIBS hfdib_solvers)
+hfdib_add_test(NAME amr_composite_bodies LABEL unit FILTER "CompositeBodies.*"
+  SOURCES amr/test_composite_bodies.cc LIBS hfdib_solvers)
+hfdib_add_test(NAME amr_composite_bodies LABEL validation TIMEOUT 600 FILTER "AdaptiveCoupled.*"
+  SOURCES amr/test_composite_bodies.cc LIBS hfdib_solvers)
+target_compile_definitions(amr_composite_bodies PRIVATE HFDIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hfdib_add_test(NAME coupling_slide_pair LABEL validation TIMEOUT 900
   SOURCES coupling/test_slide_pair.cc LIBS hfdib_solvers)
 target_compile_definitions(coupling_slide_pair PRIVATE HFDIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

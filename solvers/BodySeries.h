@@ -1,0 +1,24 @@
+#pragma once
+// bodies.csv of a coupled run (uniform or adaptive grid): one row per body per output step,
+// with its pose, velocities, hydrodynamic and contact loads.
+#include <string>
+#include <vector>
+
+#include "engine/Output.h"
+#include "solvers/coupling/ImmersedBoundary.h"
+#include "solvers/dem/DemSystem.h"
+
+namespace hfdib::detail {
+
+class BodySeries {
+ public:
+  explicit BodySeries(const std::string& path);
+  /// loads[i]: body i's hydrodynamic load (zero where loads is shorter).
+  void append(double time, const dem::DemSystem& dem,
+              const std::vector<coupling::HydroLoad>& loads);
+
+ private:
+  CsvSeries csv_;
+};
+
+}  // namespace hfdib::detail

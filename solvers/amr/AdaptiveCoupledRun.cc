@@ -1,0 +1,321 @@
+// The coupled run on the adaptive grid (`hfdib run`, case.solver = "coupled", refinement.levels
+// > 1): set-up and checks, the grid following the bodies, the loop and its outputs.
+#include "solvers/amr/AdaptiveCoupledRun.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include "engine/Errors.h"
+#include "engine/Log.h"
+#include "engine/Output.h"
+#include "engine/RunControl.h"
+#include "engine/Version.h"
+#include "solvers/BodySeries.h"
+#include "solvers/CoupledRun.h"
+#include "solvers/RunLoop.h"
+#include "solvers/RunOutput.h"
+#include "solvers/amr/AdaptiveRunParts.h"
+#include "solvers/amr/CompositeBodies.h"
+#include "solvers/amr/Regrid.h"
+#include "solvers/dem/DemCase.h"
+
+namespace hfdib {
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// A coupled case on the adaptive grid, built and checked.
+struct Run {
+  FluidCase fc;
+  TimeControl tc;
+  OutputControl oc;
+  int levels = 2;
+  double band = 4, buffer = 2;  ///< finest cells
+  bool refineBodies = true;
+  double vorticity = 0;
+  long regridEvery = 10;
+  double maxBodyCells = 0.5, relaxationFraction = 0.25;
+  double maxAcceleration = 0;  ///< largest buoyancy-reduced gravity of a free body, m/s^2
+  std::unique_ptr<dem::DemCase> dem;
+  std::unique_ptr<CompositeBodies> bodies;
+  AmrHierarchy::Criterion staticCriterion;
+  std::unique_ptr<CompositeFluid> fluid;
+  int regrids = 0;
+  double regridSeconds = 0;
+};
+
+std::string at(const ParameterSet& p, const std::string& key) {
+  const std::string o = p.origin(key);
+  return o.empty() ? "" : o + ": ";
+}
+
+/// What the adaptive coupling does not have, refused by key.
+void refuseUnsupported(const ParameterSet& p, const FluidCase& fc) {
+  static const char* kFace[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+  for (int f = 0; f < 6; ++f)
+    if (fc.faces[f].type == BoundaryType::Periodic)
+      throw InputError(fmt::format(
+          "{}boundary.{}.type = \"periodic\": the coupled run on the adaptive grid "
+          "(refinement.levels > 1) has walls, inlets and outlets only (no periodic images of the "
+          "bodies yet); use refinement.levels = 1",
+          at(p, fmt::format("boundary.{}.type", kFace[f])), kFace[f]));
+  if (p.getString("coupling.body_update") != "explicit")
+    throw InputError(fmt::format("{}coupling.body_update = \"{}\": the adaptive grid "
+                                 "(refinement.levels > 1) has the explicit update only",
+                                 at(p, "coupling.body_update"),
+                                 p.getString("coupling.body_update")));
+  if (p.getBool("coupling.lubrication"))
+    throw InputError(fmt::format("{}coupling.lubrication = true: the adaptive grid "
+                                 "(refinement.levels > 1) has no sub-grid lubrication yet",
+                                 at(p, "coupling.lubrication")));
+}
+
+/// The grid at the bodies' current poses: the static criteria, the band of band + buffer around
+/// every body, and the vorticity of `flow` when given.
+std::unique_ptr<CompositeFluid> fluidOnNewGrid(const Run& r, const CompositeFluid* flow) {
+  const double h = r.fc.voxelSize;
+  AmrHierarchy::Criterion refine = r.staticCriterion;
+  if (r.refineBodies) {
+    auto near = r.bodies->bandCriterion(h, (r.band + r.buffer) * h);
+    refine = [base = r.staticCriterion, near](int l, const Coord3& c) {
+      return base(l, c) || near(l, c);
+    };
+  }
+  if (flow && r.vorticity > 0) refine = withVorticity(refine, *flow, r.vorticity);
+  const std::array<bool, 3> periodic{false, false, false};
+  auto hier = AmrHierarchy::build(r.fc.cells, periodic, h, r.levels, refine);
+  return std::make_unique<CompositeFluid>(
+      std::make_shared<CompositeGrid>(hier, adaptive::types(r.fc)), adaptive::settingsFromCase(r.fc));
+}
+
+Run buildRun(const ParameterSet& p, const RunOptions& options) {
+  Run r;
+  r.fc = fluidCaseFromParameters(p);
+  r.tc = timeControlFromParameters(p);
+  r.oc = outputControlFromParameters(p);
+  adaptive::checkCase(p, options, r.fc, r.tc);
+  refuseUnsupported(p, r.fc);
+  detail::checkNoFluidGravity(p, r.fc);
+  r.levels = int(p.getInt("refinement.levels"));
+  r.band = p.getReal("refinement.band_cells");
+  r.buffer = p.getReal("refinement.buffer_cells");
+  r.refineBodies = p.getBool("refinement.bodies");
+  r.vorticity = p.getReal("refinement.vorticity");
+  r.regridEvery = p.getInt("refinement.regrid_every");
+  r.maxBodyCells = p.getReal("coupling.max_body_cells");
+  r.relaxationFraction = p.getReal("coupling.relaxation_fraction");
+  if (r.relaxationFraction > CompositeBodies::kMaxStepOverRelaxation)
+    throw InputError(fmt::format(
+        "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "
+        "times of the explicit coupling without virtual mass (the adaptive grid's)",
+        at(p, "coupling.relaxation_fraction"), r.relaxationFraction,
+        CompositeBodies::kMaxStepOverRelaxation));
+  // The level sets reach past the refined band (band + buffer + 2 cells), so that the band is
+  // taken from the distance rather than from the bounding sphere.
+  r.dem = std::make_unique<dem::DemCase>(
+      p, fs::path(options.caseSource).parent_path().string(),
+      detail::couplingShapes(r.fc.voxelSize, r.band + r.buffer + 2));
+  detail::checkCoupledGeometry(p, r.fc, *r.dem);
+  try {
+    r.bodies = std::make_unique<CompositeBodies>(r.dem->system(), r.fc.density);
+  } catch (const InputError& e) {
+    throw InputError(detail::nameBodies(e.what(), *r.dem, true));
+  }
+  r.staticCriterion = adaptive::criterionFromParameters(p, r.fc, r.refineBodies);
+  r.maxAcceleration = detail::reducedGravity(r.dem->system(), r.fc.density);
+  r.fluid = fluidOnNewGrid(r, nullptr);
+  adaptive::setInitialField(*r.fluid, r.fc);
+  return r;
+}
+
+/// time.dt_fixed, or the fluid's automatic step limited by the bodies' travel
+/// (coupling.max_body_cells) and their relaxation (coupling.relaxation_fraction).
+double stepOf(const Run& r, const Vec3d& m) {
+  const double left = r.tc.endTime - r.fluid->time();
+  const double dt = adaptive::timeStep(r.tc, r.fc, m, left);
+  const double tau = r.bodies->minRelaxationTime(r.fc.viscosity);
+  if (r.tc.dtFixed > 0) {
+    if (r.tc.dtFixed > CompositeBodies::kMaxStepOverRelaxation * tau)
+      throw InputError(fmt::format(
+          "time.dt_fixed = {} s exceeds {} x the shortest rotational relaxation time "
+          "(rho_p/rho_f) r^2 / (15 nu) = {:.4g} s of a free body: the explicit coupling is "
+          "unstable there",
+          r.tc.dtFixed, CompositeBodies::kMaxStepOverRelaxation, tau));
+    return dt;
+  }
+  const double travel = detail::travelLimitedStep(r.bodies->maxBodySpeed(), r.maxAcceleration,
+                                                  r.maxBodyCells * r.fc.voxelSize);
+  return stepBeforeEnd(std::min({dt, travel, r.relaxationFraction * tau}), left);
+}
+
+/// The grid rebuilt around the bodies' current poses, the state moved onto it.
+void regrid(Run& r) {
+  const auto t0 = Clock::now();
+  auto next = fluidOnNewGrid(r, r.fluid.get());
+  next->regridFrom(*r.fluid);
+  r.bodies->regridded(*r.fluid, *next);
+  r.fluid = std::move(next);
+  r.bodies->markRegrid();
+  r.regridSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  ++r.regrids;
+  logger().debug("regrid at step {}: {} leaves", r.fluid->steps(),
+                 r.fluid->grid().hierarchy().leafCount());
+}
+
+bool regridDue(const Run& r) {
+  if (r.refineBodies && r.bodies->surfaceTravel() > r.buffer * r.fc.voxelSize) return true;
+  return r.vorticity > 0 && r.fluid->steps() > 0 && r.fluid->steps() % r.regridEvery == 0;
+}
+
+/// Free bodies stay finite and inside the fluid box.
+void checkBodies(const Run& r, const std::string& lastGood) {
+  const auto& bodies = r.dem->system().bodies();
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    if (!bodies[i].movesFreely()) continue;
+    const dem::BodyState& s = bodies[i].state;
+    const std::string& name = r.dem->bodies()[i].name;
+    const bool finite = s.position.allFinite() && s.velocity.allFinite();
+    for (int a = 0; a < 3 && finite; ++a) {
+      const double length = r.fc.cells[a] * r.fc.voxelSize;
+      if (s.position[a] >= 0 && s.position[a] <= length) continue;
+      throw SimulationError(fmt::format(
+          "step {} (t = {:.6g} s): {} left the fluid box along {} (centre at {:.4g} m, box [0, "
+          "{:.4g}] m); stopping. Last good snapshot: {}. Keep the bodies in with DEM walls "
+          "([wall.NAME], e.g. kind = \"box\" over the domain)",
+          r.fluid->steps(), r.fluid->time(), name, "xyz"[a], s.position[a], length, lastGood));
+    }
+    if (!finite)
+      throw SimulationError(fmt::format("step {} (t = {:.6g} s): the state of {} became NaN/Inf; "
+                                        "stopping. Last good snapshot: {}. Lower the time step.",
+                                        r.fluid->steps(), r.fluid->time(), name, lastGood));
+  }
+}
+
+/// One coupled step; failures name the body and the last snapshot.
+int stepChecked(Run& r, double dt, const std::string& lastGood) {
+  try {
+    r.bodies->applyForcing(*r.fluid);
+    r.fluid->step(dt);
+    const int sub = r.bodies->advance(*r.fluid, dt);
+    checkBodies(r, lastGood);
+    return sub;
+  } catch (const SimulationError& e) {
+    throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "
+                                      "Reduce time.cfl, coupling.max_body_cells or time.dt_fixed.",
+                                      detail::nameBodies(e.what(), *r.dem, false),
+                                      r.fluid->time(), lastGood));
+  }
+}
+
+void logSetup(const ParameterSet& p, const Run& r) {
+  adaptive::logGrid(r.fluid->grid().hierarchy(), r.fluid->grid(), r.fc);
+  r.dem->logSetup();
+  logger().info("adaptive coupling: band {} + buffer {} finest cells around the bodies; "
+                "shortest rotational relaxation time {:.4g} s",
+                r.band, r.buffer, r.bodies->minRelaxationTime(r.fc.viscosity));
+  if (p.getReal("coupling.virtual_mass") > 0)
+    logger().info("coupling.virtual_mass is not used on the adaptive grid (explicit update "
+                  "without virtual mass: bodies heavier than the fluid)");
+  if (r.oc.xdmf) logger().info("adaptive runs write VDB snapshots only (output.xdmf is ignored)");
+  if (r.tc.steadyTolerance > 0) logger().warn("time.steady_tolerance is not used in coupled runs");
+}
+
+RunSummary loop(Run& r, const RunOptions& options) {
+  const std::string& dir = options.outputDir;
+  const dem::DemSystem& dem = r.dem->system();
+  CsvSeries series(dir + "/series.csv",
+                   {"step", "time", "dt", "cfl", "kinetic_energy", "max_divergence_h_over_U",
+                    "pressure_iterations", "momentum_iterations", "leaves", "body_courant",
+                    "dem_substeps"});
+  detail::BodySeries bodies(dir + "/bodies.csv");
+  r.dem->writeBodyNames(dir);
+  bodies.append(r.fluid->time(), dem, r.bodies->loads());
+  ProgressReporter progress(r.tc.endTime);
+  int snapshot = 0;
+  std::string lastGood = "none";
+  auto snap = [&] {
+    const std::vector<double> solid = r.bodies->solidFraction(r.fluid->grid().cellCount());
+    lastGood = adaptive::writeFields(*r.fluid, r.fc, dir, snapshot, {{"solid", &solid}});
+  };
+  const double h = r.fc.voxelSize;
+  double nextSnapshot = r.oc.fieldsInterval > 0 ? r.oc.fieldsInterval : 1e300;
+  double leafSteps = 0;
+  long subSteps = 0;
+  bool rowWritten = true, snapped = false;
+  Vec3d m = adaptive::maxSpeeds(*r.fluid);
+  while (!(r.tc.maxSteps > 0 && r.fluid->steps() >= r.tc.maxSteps) &&
+         r.tc.endTime - r.fluid->time() > 1e-12 * std::max(1.0, r.tc.endTime)) {
+    if (regridDue(r)) regrid(r);
+    const double dt = stepOf(r, m);
+    const double U = detail::referenceSpeed(r.fc, m);
+    const int sub = stepChecked(r, dt, lastGood);
+    subSteps += sub;
+    const CompositeFluid& fluid = *r.fluid;
+    leafSteps += double(fluid.grid().cellCount());
+    m = adaptive::maxSpeeds(fluid);
+    const double cfl = (m[0] + m[1] + m[2]) * dt / h;
+    const double div = fluid.maxDivergence() * h / U;
+    rowWritten = fluid.steps() % r.oc.seriesEvery == 0;
+    if (rowWritten) {
+      series.append({double(fluid.steps()), fluid.time(), dt, cfl,
+                     adaptive::kineticEnergy(fluid, r.fc.density), div,
+                     double(fluid.lastPressureIterations()),
+                     double(fluid.lastMomentumIterations()), double(fluid.grid().cellCount()),
+                     r.bodies->maxBodySpeed() * dt / h, double(sub)});
+      bodies.append(fluid.time(), dem, r.bodies->loads());
+    }
+    if (fluid.steps() % r.oc.progressEvery == 0)
+      progress.report(fluid.steps(), fluid.time(), dt, cfl, div, fluid.lastPressureIterations());
+    snapped = fluid.time() >= nextSnapshot - 1e-12 * nextSnapshot;
+    if (snapped) {
+      snap();
+      nextSnapshot += r.oc.fieldsInterval;
+    }
+  }
+  if (!rowWritten) bodies.append(r.fluid->time(), dem, r.bodies->loads());
+  if (!snapped) snap();
+  RunSummary summary;
+  summary.steps = r.fluid->steps();
+  summary.time = r.fluid->time();
+  summary.wallSeconds = progress.wallSeconds();
+  summary.fluidCells = r.fluid->grid().cellCount();
+  std::string per;
+  for (size_t n : r.fluid->grid().hierarchy().leavesPerLevel()) per += fmt::format(" {}", n);
+  logger().info("adaptive coupling: {} regrids, {:.2f} s ({:.1f} % of the run); {:.0f} leaves "
+                "on average, {} at the end (per level, finest first:{}); {} DEM sub-steps",
+                r.regrids, r.regridSeconds,
+                100 * r.regridSeconds / std::max(1e-9, summary.wallSeconds),
+                summary.steps ? leafSteps / double(summary.steps) : 0.0,
+                r.fluid->grid().cellCount(), per, subSteps);
+  logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s; bodies in {}/bodies.csv, fields "
+                "in {}",
+                summary.steps, summary.time, summary.wallSeconds, dir, lastGood);
+  return summary;
+}
+
+}  // namespace
+
+RunSummary runAdaptiveCoupledCase(const ParameterSet& params, const RunOptions& options) {
+  logger().info("HFDIB-VDB {} | case {} | coupled, adaptive grid, {} levels", HFDIB_VERSION,
+                options.caseSource, params.getInt("refinement.levels"));
+  Run r = buildRun(params, options);
+  logSetup(params, r);
+  const double dt0 = stepOf(r, adaptive::maxSpeeds(*r.fluid));
+  if (options.dryRun) {
+    logger().info("dry run: case is valid; {} bodies, {} leaves, first time step {:.4g} s",
+                  r.dem->bodies().size(), r.fluid->grid().cellCount(), dt0);
+    RunSummary summary;
+    summary.fluidCells = r.fluid->grid().cellCount();
+    return summary;
+  }
+  detail::prepareRunFolder(params, options);
+  return loop(r, options);
+}
+
+}  // namespace hfdib

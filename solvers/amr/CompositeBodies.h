@@ -1,0 +1,104 @@
+#pragma once
+// The DEM's bodies on the composite (adaptive) grid: the HFDIB coupling of solvers/coupling/
+// carried over to CompositeFluid for bodies of any shape (their level sets), any number of them,
+// fixed, prescribed or free, with the DEM's contacts (issue 8). MovingSphere is the one-sphere
+// form it generalises, and the same step (docs/ADAPTIVE.md, "Moving bodies"):
+//  1. indicator (applyForcing): for each body, the leaves holding a finest cell of its bounding
+//     box; a level-0 leaf gets lambda, the plane cut of the leaf by the tangent plane at its
+//     centre with the curvature shift (the uniform indicator's rule, ImmersedBoundary.h), and
+//     the rigid-body target U + omega x r at its centre; a coarser leaf wholly inside gets
+//     lambda = 1. A coarser leaf the surface may pass through stops the step (SimulationError:
+//     the body left its fine band). A leaf covered by several bodies is forced by the one it
+//     lies deepest in (smallest phi). Volume forcing: weight lambda, with the carried source.
+//  2. the fluid steps with that forcing;
+//  3. each body's load, from its own leaves' forcing (and the carried source of the leaves it
+//     has just left) and the change of the fluid momentum inside it:
+//       F = rho_f (-sum_c f_c + (I^n - I^(n-1)) / dt),  T likewise with the arms r_c x f_c;
+//  4. the DEM advances by dt in sub-steps with the load and the buoyancy -rho_f V g held, and
+//     adds the weight and the contacts.
+// The explicit update has no virtual mass here: free bodies need rho_p / rho_f > 1 (as
+// MovingSphere; measured stable there), and dt at most 2 rotational relaxation times (the
+// uniform explicit coupling's measured limit without virtual mass).
+//
+// Refinement: bandCriterion(h, band) refines every cell that may hold a point within `band` of a
+// body's surface, from a 1-Lipschitz lower bound of the distance (surfaceBandCriterion):
+// max(min(|phi|, w) - delta, |x - X| - R - delta), w the level set's half width, delta one
+// level-set voxel (its reconstruction error), R the bounding radius. Exact spheres
+// (dem.exact_spheres) use | |x - X| - r |. The regrid is due when a surface point may have moved
+// more than the buffer: |X - X_0| + R angle(q q_0^-1) over the bodies since markRegrid().
+#include <cstdint>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "engine/AmrHierarchy.h"
+#include "solvers/amr/CompositeFluid.h"
+#include "solvers/coupling/ImmersedBoundary.h"
+#include "solvers/dem/DemSystem.h"
+
+namespace hfdib {
+
+/// One body's forced leaves of the current step.
+struct BodyLeaves {
+  std::vector<ForcedLeaf> forced;  ///< leaf, weight lambda, rigid target at its centre
+  std::vector<double> lambda;
+  std::vector<double> phi;         ///< signed distance of the leaf centre, m
+};
+
+/// Body b's forced leaves on h at its pose in `body` (coupling::immersedBody). Throws
+/// SimulationError where a leaf of level > 0 may be cut by the surface.
+BodyLeaves bodyLeaves(const AmrHierarchy& h, const coupling::ImmersedBody& body,
+                      double boundingRadius, size_t b);
+
+class CompositeBodies {
+ public:
+  /// fluidDensity in kg/m^3. InputError for a free body with rho_p / rho_f <= 1 (named "body
+  /// i", as the uniform coupling's messages).
+  CompositeBodies(dem::DemSystem& dem, double fluidDensity);
+
+  /// Step 1 on the fluid's grid; returns the number of forced leaves.
+  size_t applyForcing(CompositeFluid& fluid);
+  /// Steps 3 and 4 after fluid.step(dt); returns the DEM's sub-steps.
+  int advance(const CompositeFluid& fluid, double dt);
+  /// After fluid.regridFrom(old): the last step's leaves found again in the new grid, and the
+  /// inside momenta taken there (as MovingSphere::regridded).
+  void regridded(const CompositeFluid& old, const CompositeFluid& fluid);
+
+  /// The refinement criterion of a band of `band` m around every body at its current pose.
+  AmrHierarchy::Criterion bandCriterion(double finestVoxel, double band) const;
+  /// Poses at the last regrid: the reference of surfaceTravel().
+  void markRegrid();
+  /// The farthest any surface point may have moved since markRegrid(), m.
+  double surfaceTravel() const;
+
+  /// Last hydrodynamic loads (force, torque; no first moment), one per body.
+  const std::vector<coupling::HydroLoad>& loads() const { return loads_; }
+  /// lambda per leaf of the fluid's grid from the last applyForcing (0 elsewhere).
+  std::vector<double> solidFraction(size_t leafCount) const;
+  /// Shortest rotational relaxation time (rho_p / rho_f) r^2 / (15 nu) of a free body, s.
+  double minRelaxationTime(double viscosity) const;
+  /// Largest body speed plus spin times bounding radius, m/s.
+  double maxBodySpeed() const;
+  /// The measured limit of the step in relaxation times (see the file comment).
+  static constexpr double kMaxStepOverRelaxation = 2.0;
+
+ private:
+  struct Inside {
+    Vec3d p{0, 0, 0}, l{0, 0, 0};  ///< sum lambda V u and sum lambda V r x u
+  };
+  Inside insideMomentum(const CompositeFluid& fluid, size_t b, const Vec3d& centre) const;
+
+  dem::DemSystem& dem_;
+  double rhoF_;
+  std::vector<BodyLeaves> leaves_;        // per body, this step's
+  std::vector<size_t> offset_;            // where each body's leaves start in the fluid's list
+  std::vector<Vec3d> forcingCentre_;      // each body's centre when leaves_ was built
+  std::vector<Inside> inside_;            // at the end of the last step, about forcingCentre_
+  std::unordered_map<int64_t, int> lastOwner_;  // leaf -> body of the last step's forcing
+  std::vector<coupling::HydroLoad> loads_;
+  std::vector<Vec3> regridPosition_;
+  std::vector<dem::Quat> regridOrientation_;
+  bool started_ = false;
+};
+
+}  // namespace hfdib

@@ -1,0 +1,174 @@
+// DEM bodies on the composite (adaptive) grid (solvers/amr/CompositeBodies.h, AdaptiveCoupledRun.h):
+// the indicator of a level-set body of any shape against its closed-form volume, the band the
+// grid refines around it, the refusal of a body that left its band, and `hfdib run` of the
+// coupled settling sphere (assets/cases/coupled/settling_sphere.toml) on 3 levels against ten
+// Cate et al. (2002) E4, against the sphere-only coupling (MovingSphere) and, after landing,
+// against the buoyant weight its contact must carry.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "engine/Errors.h"
+#include "engine/Log.h"
+#include "geometry/Shapes.h"
+#include "solvers/Simulation.h"
+#include "solvers/amr/CompositeBodies.h"
+#include "solvers/amr/SettlingSphereCase.h"
+#include "solvers/coupling/BodyDistance.h"
+#include "solvers/coupling/CoupledSystem.h"
+#include "solvers/dem/DemSystem.h"
+#include "tests/support/CsvTable.h"
+#include "tests/support/ValidationSummary.h"
+
+namespace hfdib {
+namespace {
+
+constexpr double kH = 1e-3;  // finest cell, m
+const Vec3 kSemiAxes(6e-3, 4e-3, 3e-3);
+
+/// A DEM with one ellipsoid (semi-axes 6, 4, 3 h), off the grid's symmetry and turned 30 degrees
+/// about (1, 1, 0), its level set at voxel h/2 with a band of 6 h (band 4 + buffer 2).
+struct Ellipsoid {
+  dem::DemSystem dem{dem::DemOptions{}};
+  Ellipsoid() {
+    const LevelSet ls = buildLevelSet(EllipsoidShape{kSemiAxes}, {12, 12});
+    const int shape = dem.addShape(dem::makeContactShape("ellipsoid", ls, 0.5 * kH));
+    dem::Material m;
+    m.density = 2000;
+    const int mat = dem.addMaterial(m);
+    const dem::Quat q(Eigen::AngleAxisd(std::numbers::pi / 6, Vec3(1, 1, 0).normalized()));
+    dem.addBody(shape, mat, Vec3(16.3e-3, 15.7e-3, 16.1e-3), q);
+  }
+};
+
+std::shared_ptr<const AmrHierarchy> gridAround(const CompositeBodies& bodies, double band) {
+  return AmrHierarchy::build({32, 32, 32}, {false, false, false}, kH, 3,
+                             bodies.bandCriterion(kH, band));
+}
+
+TEST(CompositeBodies, EllipsoidIndicatorVolume) {
+  Ellipsoid e;
+  CompositeBodies bodies(e.dem, 1000);
+  const auto h = gridAround(bodies, 6 * kH);
+  const BodyLeaves leaves = bodyLeaves(*h, coupling::immersedBody(e.dem, 0),
+                                       e.dem.shapes()[0].boundingRadius, 0);
+  double volume = 0;
+  for (size_t k = 0; k < leaves.forced.size(); ++k)
+    volume += leaves.lambda[k] * std::pow(h->voxelSize(h->leaf(leaves.forced[k].leaf).level), 3);
+  const double exact = 4.0 / 3.0 * std::numbers::pi * kSemiAxes.prod();
+  const double err = volume / exact - 1;
+  std::vector<size_t> per = h->leavesPerLevel();
+  fmt::print("ellipsoid 12 x 8 x 6 h: grid volume {:.6e} m^3, exact {:.6e}: {:+.3e}; leaves per "
+             "level {} {} {}\n",
+             volume, exact, err, per[0], per[1], per[2]);
+  // The sphere's indicator (the same plane cut with the curvature shift) errs by 3.2e-4 at 8
+  // cells per diameter (tests/solvers/coupling/test_indicator.cc). The ellipsoid's curvature
+  // varies along the surface and its smallest axis has 6 cells: 1e-3 (measured 1.4e-4).
+  EXPECT_LT(std::abs(err), 1e-3);
+  test::recordValidation("amr_body_indicator_ellipsoid", "volume_rel_error", err, 0, 1e-3, "1",
+                         std::abs(err) < 1e-3);
+  // The band: every finest cell within 6 h of the surface lies in a level-0 leaf (its distance
+  // from the level set, which reaches that far), and the grid is coarser elsewhere.
+  LevelSetSampler sampler(e.dem.shapes()[0].levelSet);
+  const coupling::ImmersedBody body = coupling::immersedBody(e.dem, 0);
+  int missing = 0, inBand = 0;
+  for (int i = 0; i < 32; ++i)
+    for (int j = 0; j < 32; ++j)
+      for (int k = 0; k < 32; ++k) {
+        const Vec3 x((i + 0.5) * kH, (j + 0.5) * kH, (k + 0.5) * kH);
+        if (std::abs(sampler.distance(body.pose.toBody(x))) >= 5.9 * kH) continue;
+        ++inBand;
+        if (h->leaf(h->leafAtFinestCell({i, j, k})).level != 0) ++missing;
+      }
+  EXPECT_EQ(missing, 0) << "of " << inBand << " finest cells within the band";
+  EXPECT_GT(per[1] + per[2], 0u);
+  EXPECT_LT(per[0], size_t(32 * 32 * 32) / 2);
+}
+
+TEST(CompositeBodies, RefusesABodyThatLeftItsBand) {
+  Ellipsoid e;
+  CompositeBodies bodies(e.dem, 1000);
+  const auto h = gridAround(bodies, 2 * kH);
+  EXPECT_NO_THROW(bodyLeaves(*h, coupling::immersedBody(e.dem, 0),
+                             e.dem.shapes()[0].boundingRadius, 0));
+  e.dem.bodies()[0].state.position.x() += 4 * kH;  // beyond its band of 2 cells
+  EXPECT_GT(bodies.surfaceTravel(), 3.9 * kH);
+  EXPECT_THROW(bodyLeaves(*h, coupling::immersedBody(e.dem, 0),
+                          e.dem.shapes()[0].boundingRadius, 0),
+               SimulationError);
+}
+
+TEST(CompositeBodies, RefusesABodyLighterThanTheFluid) {
+  Ellipsoid e;  // 2000 kg/m^3
+  EXPECT_THROW(CompositeBodies(e.dem, 2000), InputError);
+  EXPECT_NO_THROW(CompositeBodies(e.dem, 1000));
+}
+
+/// The settling sphere case on 3 levels (band 4 + buffer 2 cells) with the step of the
+/// sphere-only run (SettlingSphereCase: min(tau / 4, 0.4 h / u_inf) = 0.0078125 s), to `end`.
+test::CsvTable settleByCaseFile(double end, const std::string& tag) {
+  ParameterSet p = makeParameterSet();
+  const std::string source =
+      std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/settling_sphere.toml";
+  p.readFile(source);
+  for (const std::string& o :
+       {std::string("refinement.levels=3"), std::string("time.dt_fixed=0.0078125"),
+        std::string("time.dt_max=0.01"), fmt::format("time.end={}", end),
+        std::string("output.fields_interval=0"), std::string("output.progress_every=100000")})
+    p.applyOverride(o);
+  RunOptions options;
+  options.caseSource = source;
+  options.outputDir = test::validationDir("amr_coupled_" + tag);
+  setVerbosity("quiet");
+  runCase(p, options);
+  return test::readCsv(options.outputDir + "/bodies.csv");
+}
+
+TEST(AdaptiveCoupled, SettlingSphereLandsAndRests) {
+  const test::CsvTable t = settleByCaseFile(2.5, "settling_E4_6cpd");
+  const auto z = t.values("z"), vz = t.values("vz"), fz = t.values("contact_fz"),
+             hz = t.values("hydro_fz"), time = t.values("time");
+  const double D = 0.015, uInf = 0.128;  // ten Cate E4
+  double uMax = 0;
+  for (size_t i = 0; i < z.size() && z[i] > 1.5 * D; ++i) uMax = std::max(uMax, -vz[i]);
+  // The sphere-only coupling (MovingSphere) on the same grids and steps, to its stop 1.5 D
+  // above the floor.
+  SettlingSphereCase c = tenCate2002("E4");
+  c.levels = 3;
+  const SettlingSphereResult ref = runSettlingSphere(c);
+  const double vsTenCate = uMax / uInf - 1, vsSphere = uMax / ref.maxSpeed - 1;
+  // At rest on the floor the contact carries the buoyant weight (m - rho_f V) g; the fluid at
+  // rest has only the dynamic pressure, so the hydrodynamic load vanishes.
+  const double V = std::numbers::pi * D * D * D / 6, weight = (1120.0 - 960.0) * V * 9.81;
+  const double restForce = fz.back() / weight - 1;
+  fmt::print("hfdib run, 3 levels: u_max {:.5f} m/s ({:+.2f} % of ten Cate's {:.3f}, {:+.3f} % of "
+             "the sphere-only coupling's {:.5f}); at t = {:.2f} s: z {:.5f} m (radius {:.4f}), vz "
+             "{:.2e} m/s, contact F_z {:.4e} N ({:+.2f} % of the buoyant weight {:.4e}), hydro "
+             "F_z {:.2e} N\n",
+             uMax, 100 * vsTenCate, uInf, 100 * vsSphere, ref.maxSpeed, time.back(), z.back(),
+             0.5 * D, vz.back(), fz.back(), 100 * restForce, weight, hz.back());
+  // 8 %: the sphere-only run's bound at 6 cells/D on this grid (test_moving_sphere.cc: 6.2 %
+  // slow adaptive, 5.7 % on one level).
+  EXPECT_LT(std::abs(vsTenCate), 0.08);
+  // The same coupling through the DEM (velocity Verlet with the load held) instead of the
+  // sphere's own update: measured 0.1 % apart at t = 0.1-0.2 s; 0.5 %.
+  EXPECT_LT(std::abs(vsSphere), 0.005);
+  // At rest: the speed below 1 % of u_inf, the contact force the buoyant weight within 2 % (the
+  // Hertz spring's remaining oscillation, damped by the restitution 0.5).
+  EXPECT_LT(std::abs(vz.back()), 0.01 * uInf);
+  EXPECT_LT(std::abs(restForce), 0.02);
+  EXPECT_NEAR(z.back(), 0.5 * D, 0.05 * D);
+  test::recordValidation("amr_coupled_settling_E4_6cpd", "u_inf_rel_error_vs_ten_cate",
+                         vsTenCate, 0, 0.08, "1", std::abs(vsTenCate) < 0.08);
+  test::recordValidation("amr_coupled_settling_E4_6cpd", "u_inf_rel_diff_vs_sphere_coupling",
+                         vsSphere, 0, 0.005, "1", std::abs(vsSphere) < 0.005);
+  test::recordValidation("amr_coupled_settling_E4_6cpd", "rest_contact_force_rel_error",
+                         restForce, 0, 0.02, "1", std::abs(restForce) < 0.02);
+}
+
+}  // namespace
+}  // namespace hfdib
