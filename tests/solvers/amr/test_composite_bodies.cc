@@ -141,8 +141,10 @@ TEST(AdaptiveCoupled, SettlingSphereLandsAndRests) {
   c.levels = 3;
   const SettlingSphereResult ref = runSettlingSphere(c);
   const double vsTenCate = uMax / uInf - 1, vsSphere = uMax / ref.maxSpeed - 1;
-  // At rest on the floor the contact carries the buoyant weight (m - rho_f V) g; the fluid at
-  // rest has only the dynamic pressure, so the hydrodynamic load vanishes.
+  // At rest on the floor the contact carries the buoyant weight (m - rho_f V) g: the fluid's
+  // pressure is the dynamic one, so the hydrodynamic load vanishes once the wake has come to
+  // rest (its downward momentum still reaches the sphere: hydro F_z -3.3 % of the weight at
+  // 2 s, -1.6 % at 2.5 s).
   const double V = std::numbers::pi * D * D * D / 6, weight = (1120.0 - 960.0) * V * 9.81;
   const double restForce = fz.back() / weight - 1;
   fmt::print("hfdib run, 3 levels: u_max {:.5f} m/s ({:+.2f} % of ten Cate's {:.3f}, {:+.3f} % of "
@@ -158,7 +160,7 @@ TEST(AdaptiveCoupled, SettlingSphereLandsAndRests) {
   // sphere's own update: measured 0.1 % apart at t = 0.1-0.2 s; 0.5 %.
   EXPECT_LT(std::abs(vsSphere), 0.005);
   // At rest: the speed below 1 % of u_inf, the contact force the buoyant weight within 2 % (the
-  // Hertz spring's remaining oscillation, damped by the restitution 0.5).
+  // decaying wake above, measured +1.6 %).
   EXPECT_LT(std::abs(vz.back()), 0.01 * uInf);
   EXPECT_LT(std::abs(restForce), 0.02);
   EXPECT_NEAR(z.back(), 0.5 * D, 0.05 * D);
@@ -168,6 +170,68 @@ TEST(AdaptiveCoupled, SettlingSphereLandsAndRests) {
                          vsSphere, 0, 0.005, "1", std::abs(vsSphere) < 0.005);
   test::recordValidation("amr_coupled_settling_E4_6cpd", "rest_contact_force_rel_error",
                          restForce, 0, 0.02, "1", std::abs(restForce) < 0.02);
+}
+
+/// Rows of body `id` in bodies.csv.
+test::CsvTable bodyRows(const test::CsvTable& t, int id) {
+  test::CsvTable out = t;
+  out.rows.clear();
+  const size_t c = t.column("id");
+  for (const auto& r : t.rows)
+    if (r.size() > c && r[c] == id) out.rows.push_back(r);
+  return out;
+}
+
+// Two spheres side by side (assets/cases/coupled/settling_pair_adaptive.toml: 100 mm apart in a
+// 200 mm wide box, mirror images about x = 100 mm) settle, land and rest: several bodies, each
+// with its own leaves, carried source and load, and each with its own floor contact.
+TEST(AdaptiveCoupled, SpherePairSettlesAsMirrorImages) {
+  ParameterSet p = makeParameterSet();
+  const std::string source =
+      std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/settling_pair_adaptive.toml";
+  p.readFile(source);
+  for (const char* o : {"output.fields_interval=0", "output.progress_every=100000"})
+    p.applyOverride(o);
+  RunOptions options;
+  options.caseSource = source;
+  options.outputDir = test::validationDir("amr_coupled_pair");
+  setVerbosity("quiet");
+  runCase(p, options);
+  const test::CsvTable all = test::readCsv(options.outputDir + "/bodies.csv");
+  const test::CsvTable a = bodyRows(all, 0), b = bodyRows(all, 1);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  const auto xa = a.values("x"), xb = b.values("x"), za = a.values("z"), va = a.values("vz"),
+             vb = b.values("vz"), fa = a.values("contact_fz"), fb = b.values("contact_fz");
+  const double D = 0.015, uInf = 0.128;
+  double asymmetry = 0, uMax = 0;
+  for (size_t i = 0; i < xa.size(); ++i) {
+    asymmetry = std::max({asymmetry, std::abs(xa[i] + xb[i] - 0.2) / D,
+                          std::abs(va[i] - vb[i]) / uInf});
+    if (za[i] > 1.5 * D) uMax = std::max(uMax, -va[i]);
+  }
+  const double weight = (1120.0 - 960.0) * std::numbers::pi * D * D * D / 6 * 9.81;
+  const double vsTenCate = uMax / uInf - 1, restA = fa.back() / weight - 1,
+               restB = fb.back() / weight - 1;
+  fmt::print("sphere pair, 3 levels: largest mirror asymmetry {:.2e} (of D and u_inf); u_max "
+             "{:.5f} m/s ({:+.2f} % of ten Cate's single sphere); at rest contact F_z {:+.2f} / "
+             "{:+.2f} % of the buoyant weight\n",
+             asymmetry, uMax, 100 * vsTenCate, 100 * restA, 100 * restB);
+  // The grid, the bodies and the box are symmetric about x = 100 mm and every sum over a body's
+  // leaves runs in the same order for both: round-off (measured 5.6e-13).
+  EXPECT_LT(asymmetry, 1e-9);
+  // Each sphere as the single one (8 %, see above); the neighbour at 6.7 D instead of a wall at
+  // 3.3 D changes u_max by -0.9 % (measured).
+  EXPECT_LT(std::abs(vsTenCate), 0.08);
+  // At rest each contact carries its sphere's buoyant weight; the wake of the pair decays more
+  // slowly than the single sphere's (measured +2.9 % at 2.5 s): 5 %.
+  EXPECT_LT(std::abs(restA), 0.05);
+  EXPECT_LT(std::abs(restB), 0.05);
+  test::recordValidation("amr_coupled_pair_E4_6cpd", "mirror_asymmetry", asymmetry, 0, 1e-9, "1",
+                         asymmetry < 1e-9);
+  test::recordValidation("amr_coupled_pair_E4_6cpd", "u_inf_rel_error_vs_ten_cate", vsTenCate, 0,
+                         0.08, "1", std::abs(vsTenCate) < 0.08);
+  test::recordValidation("amr_coupled_pair_E4_6cpd", "rest_contact_force_rel_error", restA, 0,
+                         0.05, "1", std::abs(restA) < 0.05);
 }
 
 }  // namespace
