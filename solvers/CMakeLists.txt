@@ -13,6 +13,7 @@ add_library(hfdib_solvers
   amr/MovingSphere.cc
   amr/SettlingSphereCase.cc
   amr/AdaptiveRun.cc
+  amr/AdaptiveCheckpoint.cc
   amr/AdaptiveCoupledRun.cc
   amr/CompositeBodies.cc
   amr/Regrid.cc

@@ -12,6 +12,7 @@
 #include "engine/RunControl.h"
 #include "engine/Version.h"
 #include "solvers/RunOutput.h"
+#include "solvers/amr/AdaptiveCheckpoint.h"
 #include "solvers/amr/AdaptiveRunParts.h"
 #include "solvers/amr/CompositeFluid.h"
 #include "solvers/amr/Regrid.h"
@@ -181,9 +182,9 @@ void logGrid(const AmrHierarchy& h, const CompositeGrid& grid, const FluidCase& 
 
 void checkCase(const ParameterSet& params, const RunOptions& options, const FluidCase& fc,
                const TimeControl& tc) {
-  if (!options.restartPath.empty())
-    throw InputError("--restart: adaptive-grid runs (refinement.levels > 1) have no "
-                     "checkpoints yet");
+  if (!options.restartPath.empty() && params.getString("case.solver") != "fluid")
+    throw InputError("--restart: coupled runs on the adaptive grid (refinement.levels > 1) have "
+                     "no checkpoints yet");
   if (fc.region != "box")
     throw InputError(fmt::format("domain.region = \"{}\": adaptive-grid runs (refinement.levels "
                                  "> 1) support the box only",
@@ -214,13 +215,26 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
                 options.caseSource, levels);
   const std::array<bool, 3> periodic{fc.periodic(0), fc.periodic(1), fc.periodic(2)};
   const auto staticCriterion = criterionFromParameters(params, fc, false);
-  auto hier = AmrHierarchy::build(fc.cells, periodic, fc.voxelSize, levels, staticCriterion);
-  auto grid = std::make_shared<CompositeGrid>(hier, types(fc));
-  auto fluidPtr = std::make_unique<CompositeFluid>(grid, settingsFromCase(fc));
-  logGrid(*hier, *grid, fc);
+  const bool restarted = !options.restartPath.empty();
+  int snapshot = 0;
+  double nextSnapshot = oc.fieldsInterval > 0 ? oc.fieldsInterval : 1e300;
+  std::unique_ptr<CompositeFluid> fluidPtr;
+  if (restarted) {
+    fluidPtr = readAdaptiveCheckpoint(options.restartPath, fc.cells, periodic, fc.voxelSize,
+                                      levels, types(fc), settingsFromCase(fc), snapshot,
+                                      nextSnapshot);
+    logger().info("restarted from {} at step {}, t = {:.6g} s", options.restartPath,
+                  fluidPtr->steps(), fluidPtr->time());
+  } else {
+    auto h = AmrHierarchy::build(fc.cells, periodic, fc.voxelSize, levels, staticCriterion);
+    fluidPtr = std::make_unique<CompositeFluid>(std::make_shared<CompositeGrid>(h, types(fc)),
+                                                settingsFromCase(fc));
+    setInitialField(*fluidPtr, fc);
+  }
+  auto hier = fluidPtr->grid().hierarchyPtr();
+  logGrid(*hier, fluidPtr->grid(), fc);
   RunSummary summary;
   summary.fluidCells = hier->leafCount();
-  setInitialField(*fluidPtr, fc);
   const double vorticity = params.getReal("refinement.vorticity");
   const long regridEvery = params.getInt("refinement.regrid_every");
   double regridSeconds = 0;
@@ -245,11 +259,12 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
   if (oc.xdmf) logger().info("adaptive runs write VDB snapshots only (output.xdmf is ignored)");
   CsvSeries series(dir + "/series.csv",
                    {"step", "time", "dt", "cfl", "kinetic_energy", "max_divergence_h_over_U",
-                    "pressure_iterations", "momentum_iterations", "leaves"});
-  int snapshot = 0;
+                    "pressure_iterations", "momentum_iterations", "leaves"},
+                   restarted);
   ProgressReporter progress(tc.endTime);
   const double h = fc.voxelSize;
-  double nextSnapshot = oc.fieldsInterval > 0 ? oc.fieldsInterval : 1e300;
+  const std::string checkpointPath = dir + "/checkpoint.bin";
+  auto lastCheckpoint = std::chrono::steady_clock::now();
   std::string lastGood = "none";
   Vec3d m = maxSpeeds(*fluidPtr);
   while (!(tc.maxSteps > 0 && fluidPtr->steps() >= tc.maxSteps) &&
@@ -281,6 +296,13 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
       lastGood = writeFields(fluid, fc, dir, snapshot);
       nextSnapshot += oc.fieldsInterval;
     }
+    if (oc.checkpointSeconds > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - lastCheckpoint).count() >=
+            oc.checkpointSeconds) {
+      writeAdaptiveCheckpoint(checkpointPath, fluid, snapshot, nextSnapshot);
+      lastCheckpoint = std::chrono::steady_clock::now();
+      logger().info("checkpoint written at step {} ({})", fluid.steps(), checkpointPath);
+    }
     if (tc.steadyTolerance > 0) {  // max |du| / dt h / U^2, as the uniform solver
       double change = 0;
       for (int a = 0; a < 3; ++a)
@@ -296,6 +318,8 @@ RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options
   }
   const CompositeFluid& fluid = *fluidPtr;
   lastGood = writeFields(fluid, fc, dir, snapshot);
+  if (oc.checkpointSeconds > 0)
+    writeAdaptiveCheckpoint(checkpointPath, fluid, snapshot, nextSnapshot);
   summary.steps = fluid.steps();
   summary.time = fluid.time();
   summary.wallSeconds = progress.wallSeconds();

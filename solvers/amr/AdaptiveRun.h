@@ -11,8 +11,9 @@ void declareRefinementParameters(ParameterSet& params);
 /// Whether the case asks for the adaptive grid (refinement.levels > 1).
 bool adaptiveRequested(const ParameterSet& params);
 /// Runs a fluid case on the composite grid. Throws InputError naming the key for cases it does
-/// not support (restart, a non-box region, counts not multiples of 2^(levels - 1), no
-/// refinement criterion). Writes VDB snapshots only (no XDMF) and no checkpoints.
+/// not support (a non-box region, counts not multiples of 2^(levels - 1), no refinement
+/// criterion). Writes VDB snapshots only (no XDMF) and checkpoint.bin every
+/// output.checkpoint_seconds and at the end (AdaptiveCheckpoint.h; --restart continues it).
 RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options);
 
 }  // namespace hfdib

@@ -33,8 +33,8 @@ double kineticEnergy(const CompositeFluid& fluid, double density);
 std::string writeFields(const CompositeFluid& fluid, const FluidCase& fc, const std::string& dir,
                         int& snapshot, const std::vector<ScalarFieldRef>& extra = {});
 void logGrid(const AmrHierarchy& h, const CompositeGrid& grid, const FluidCase& fc);
-/// InputError for what the adaptive runs do not support: --restart, a non-box region, nothing
-/// to run, cell counts not multiples of 2^(levels - 1).
+/// InputError for what the adaptive runs do not support: --restart of a coupled run, a non-box
+/// region, nothing to run, cell counts not multiples of 2^(levels - 1).
 void checkCase(const ParameterSet& params, const RunOptions& options, const FluidCase& fc,
                const TimeControl& tc);
 

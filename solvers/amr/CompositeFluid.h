@@ -28,6 +28,7 @@
 // fine leaf behind a coarse face: the gradient through its own quarter, subFaceGradient). In a single-level hierarchy this is the collocated scheme of
 // a uniform grid; the MAC FluidSolver stays the solver for uniform grids.
 #include <array>
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <vector>
@@ -147,6 +148,11 @@ class CompositeFluid {
   /// max over leaves of |D u_f| / V (1/s): the face field's divergence after the last step.
   double maxDivergence() const;
   int lastPressureIterations() const { return pressureIterations_; }
+  /// The state a restart needs (velocities, face velocities and quarters, pressure, the
+  /// Adams-Bashforth history, the carried forcing, time and step; AdaptiveCheckpoint.cc), for a
+  /// fluid on the same hierarchy. loadState throws InputError naming `source` on a mismatch.
+  void saveState(std::ostream& out) const;
+  void loadState(std::istream& in, const std::string& source);
   int lastMomentumIterations() const { return momentumIterations_; }
 
  private:

@@ -193,14 +193,20 @@ double CompositeGrid::coarseValueAtFine(size_t i, int q, const std::vector<doubl
       m[side] = sideMean(faces_[g], side == 1, v);
       d[side] = faces_[g].distance;
     }
-    double slope = 0;
-    if (has[0] && has[1])
-      slope = (m[1] - m[0]) / (d[0] + d[1]);
-    else if (has[1])
-      slope = (m[1] - value) / d[1];
-    else if (has[0])
-      slope = (value - m[0]) / d[0];
-    value += (xf[t] - xc[t]) * slope;
+    const double delta = xf[t] - xc[t];
+    if (has[0] && has[1]) {
+      // The parabola through the two sides and the centre: its slope and curvature at the
+      // centre (a linear move misses u'' delta^2 / 2, which across a parabolic profile is a
+      // first-order flux error at the face).
+      const double s0 = (v[coarse] - m[0]) / d[0], s1 = (m[1] - v[coarse]) / d[1];
+      const double slope = (s1 * d[0] + s0 * d[1]) / (d[0] + d[1]);
+      const double curvature = 2 * (s1 - s0) / (d[0] + d[1]);
+      value += delta * slope + 0.5 * delta * delta * curvature;
+    } else if (has[1]) {
+      value += delta * (m[1] - v[coarse]) / d[1];
+    } else if (has[0]) {
+      value += delta * (v[coarse] - m[0]) / d[0];
+    }
   }
   return value;
 }

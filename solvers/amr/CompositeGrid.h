@@ -85,8 +85,11 @@ class CompositeGrid {
   /// Whether face f is a coarse-fine face (4 fine leaves on one side).
   static bool coarseFine(const CompositeFace& f) { return f.nLo == 4 || f.nHi == 4; }
   /// For coarse-fine face i: the coarse leaf's value of v moved sideways to the line of the
-  /// fine leaf q (0..3), with the coarse leaf's tangential slopes from its neighbours (one-sided
-  /// at box faces). Second order for the sub-face; the 4 offsets cancel in the coarse balance.
+  /// fine leaf q (0..3): along each tangential axis the parabola through the coarse leaf and
+  /// its two neighbours (their side means), linear where one is a box face. Third order for
+  /// the sub-face value (a linear move misses u'' delta^2 / 2: across a parabolic profile a
+  /// first-order flux error; Poiseuille with walls and a slab refined, 3 levels: 2.95 -> 2.55x
+  /// the uniform fine error); the cross term of two tangential moves is left out.
   double coarseValueAtFine(size_t i, int q, const std::vector<double>& v) const;
   /// The gradient of v through the quarter of coarse-fine face i behind fine leaf q: the fine
   /// leaf's own value against coarseValueAtFine. Consistent at the fine leaf's own face, where

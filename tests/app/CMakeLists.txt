@@ -211,5 +211,24 @@ hfdib_app_test(coupled_adaptive_periodic 2 "boundary.x_min.type = \"periodic\": 
 hfdib_app_test(coupled_adaptive_implicit 2 "coupling.body_update = \"implicit\": the adaptive grid \\(refinement.levels > 1\\) has the explicit update only" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --set coupling.body_update=implicit)
 hfdib_app_test(coupled_adaptive_light_body 2 "coupled_tiny.toml:[0-9]+: body.ball: density ratio rho_p / rho_f = 0.9375: on the adaptive grid" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --set material.nylon.density=900)
 hfdib_app_test(coupled_adaptive_dry_run 0 "dry run: case is valid; 1 bodies, [0-9]+ leaves, first time step" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --dry-run)
+# Checkpoint and restart of an adaptive run (3 levels, the wall band and regridding on the
+# vorticity every 5 steps):
+# 20 steps, then on to 30 from the checkpoint; the restarted run's last series row equals the
+# straight run's to every printed digit.
+add_test(NAME app_adaptive_restart COMMAND bash -c "set -e; rm -rf ${OUT}/adaptive_restart ${OUT}/adaptive_straight; \
+  A='--set refinement.levels=3 --set refinement.walls=true --set refinement.vorticity=1 --set refinement.regrid_every=5 --set domain.cells=[16,16,8]'; \
+  ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/adaptive_restart $A; \
+  test -f ${OUT}/adaptive_restart/checkpoint.bin; \
+  ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/adaptive_restart $A --set time.max_steps=30 \
+    --restart ${OUT}/adaptive_restart/checkpoint.bin 2>&1 | tee ${OUT}/adaptive_restart.log; \
+  grep -q 'restarted from .* at step 20' ${OUT}/adaptive_restart.log; grep -q 'done: 30 steps' ${OUT}/adaptive_restart.log; \
+  test $(grep -c . ${OUT}/adaptive_restart/series.csv) -eq 31; \
+  ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/adaptive_straight $A --set time.max_steps=30; \
+  test \"$(tail -1 ${OUT}/adaptive_restart/series.csv)\" = \"$(tail -1 ${OUT}/adaptive_straight/series.csv)\"; echo PASS")
+set_tests_properties(app_adaptive_restart PROPERTIES LABELS app TIMEOUT 120)
+hfdib_app_test(adaptive_restart_wrong_grid 2 "checkpoint .* was written for 16 x 16 x 8 finest cells of 0.0625 m on 3 levels; this case has 16 x 16 x 8 of 0.0625 m on 2" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=2 --set refinement.walls=true --set domain.cells=[16,16,8] --restart ${OUT}/adaptive_restart/checkpoint.bin)
+hfdib_app_test(adaptive_restart_uniform_checkpoint 2 "is not a checkpoint of an adaptive-grid run" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=3 --set refinement.walls=true --set domain.cells=[16,16,8] --restart ${OUT}/restart/checkpoint.bin)
 hfdib_app_test(adaptive_levels_range 2 "key 'refinement.levels' = 7 is out of range; allowed: \\[1, 6\\]" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=7)
 hfdib_app_test(adaptive_vorticity_regrid 0 "[0-9]+ regrids \\(every 5 steps on \\|curl u\\| > 2 1/s\\)" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=3 --set refinement.vorticity=2 --set refinement.regrid_every=5 --set domain.cells=[16,16,8])
+set_tests_properties(app_adaptive_restart_wrong_grid PROPERTIES DEPENDS app_adaptive_restart)
+set_tests_properties(app_adaptive_restart_uniform_checkpoint PROPERTIES DEPENDS app_restart)
