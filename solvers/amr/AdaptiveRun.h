@@ -13,7 +13,7 @@ bool adaptiveRequested(const ParameterSet& params);
 /// Runs a fluid case on the composite grid. Throws InputError naming the key for cases it does
 /// not support (a non-box region, counts not multiples of 2^(levels - 1), no refinement
 /// criterion). Writes VDB snapshots only (no XDMF) and checkpoint.bin every
-/// output.checkpoint_seconds and at the end (AdaptiveCheckpoint.h; --restart continues it).
+/// output.checkpoint_interval and at the end (AdaptiveCheckpoint.h; --restart continues it).
 RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options);
 
 }  // namespace hfdib
