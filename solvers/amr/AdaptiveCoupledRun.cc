@@ -57,14 +57,6 @@ std::string at(const ParameterSet& p, const std::string& key) {
 
 /// What the adaptive coupling does not have, refused by key.
 void refuseUnsupported(const ParameterSet& p, const FluidCase& fc) {
-  static const char* kFace[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
-  for (int f = 0; f < 6; ++f)
-    if (fc.faces[f].type == BoundaryType::Periodic)
-      throw InputError(fmt::format(
-          "{}boundary.{}.type = \"periodic\": the coupled run on the adaptive grid "
-          "(refinement.levels > 1) has walls, inlets and outlets only (no periodic images of the "
-          "bodies yet); use refinement.levels = 1",
-          at(p, fmt::format("boundary.{}.type", kFace[f])), kFace[f]));
   if (p.getString("coupling.body_update") != "explicit")
     throw InputError(fmt::format("{}coupling.body_update = \"{}\": the adaptive grid "
                                  "(refinement.levels > 1) has the explicit update only",
@@ -88,10 +80,34 @@ std::unique_ptr<CompositeFluid> fluidOnNewGrid(const Run& r, const CompositeFlui
     };
   }
   if (flow && r.vorticity > 0) refine = withVorticity(refine, *flow, r.vorticity);
-  const std::array<bool, 3> periodic{false, false, false};
+  const std::array<bool, 3> periodic{r.fc.periodic(0), r.fc.periodic(1), r.fc.periodic(2)};
   auto hier = AmrHierarchy::build(r.fc.cells, periodic, h, r.levels, refine);
   return std::make_unique<CompositeFluid>(
       std::make_shared<CompositeGrid>(hier, adaptive::types(r.fc)), adaptive::settingsFromCase(r.fc));
+}
+
+/// Bodies keep clear of periodic faces: the composite grid has no periodic images of them, so
+/// a body's band and forced leaves must not reach across such a face. "body i" in the message.
+void checkClearOfPeriodicFaces(const Run& r, bool running) {
+  const double h = r.fc.voxelSize;
+  const dem::DemSystem& dem = r.dem->system();
+  for (size_t b = 0; b < dem.bodies().size(); ++b) {
+    const dem::RigidBody& body = dem.bodies()[b];
+    const double margin = dem.shapes()[body.shape].boundingRadius + (r.band + r.buffer + 2) * h;
+    for (int a = 0; a < 3; ++a) {
+      if (!r.fc.periodic(a)) continue;
+      const double x = body.state.position[a], L = r.fc.cells[a] * h;
+      if (x >= margin && x <= L - margin) continue;
+      const std::string what = fmt::format(
+          "body {}: its centre {:.6g} m along {} is within {:.4g} m (bounding radius + band + "
+          "buffer + 2 cells) of a periodic face of the box [0, {:.6g}] m: the coupled run on the "
+          "adaptive grid has no periodic images of the bodies yet (keep them clear of periodic "
+          "faces, or use refinement.levels = 1)",
+          b, x, "xyz"[a], margin, L);
+      if (running) throw SimulationError(what);
+      throw InputError(what);
+    }
+  }
 }
 
 Run buildRun(const ParameterSet& p, const RunOptions& options) {
@@ -122,6 +138,11 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
       p, fs::path(options.caseSource).parent_path().string(),
       detail::couplingShapes(r.fc.voxelSize, r.band + r.buffer + 2));
   detail::checkCoupledGeometry(p, r.fc, *r.dem);
+  try {
+    checkClearOfPeriodicFaces(r, false);
+  } catch (const InputError& e) {
+    throw InputError(detail::nameBodies(e.what(), *r.dem, false));
+  }
   try {
     r.bodies = std::make_unique<CompositeBodies>(r.dem->system(), r.fc.density);
   } catch (const InputError& e) {
@@ -183,7 +204,7 @@ void checkBodies(const Run& r, const std::string& lastGood) {
     const bool finite = s.position.allFinite() && s.velocity.allFinite();
     for (int a = 0; a < 3 && finite; ++a) {
       const double length = r.fc.cells[a] * r.fc.voxelSize;
-      if (s.position[a] >= 0 && s.position[a] <= length) continue;
+      if (r.fc.periodic(a) || (s.position[a] >= 0 && s.position[a] <= length)) continue;
       throw SimulationError(fmt::format(
           "step {} (t = {:.6g} s): {} left the fluid box along {} (centre at {:.4g} m, box [0, "
           "{:.4g}] m); stopping. Last good snapshot: {}. Keep the bodies in with DEM walls "
@@ -204,6 +225,7 @@ int stepChecked(Run& r, double dt, const std::string& lastGood) {
     r.fluid->step(dt);
     const int sub = r.bodies->advance(*r.fluid, dt);
     checkBodies(r, lastGood);
+    checkClearOfPeriodicFaces(r, true);
     return sub;
   } catch (const SimulationError& e) {
     throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "

@@ -3,8 +3,9 @@
 // case (any shape, fixed, prescribed or free, with contacts) on the adaptive fluid grid, fine in
 // a band around every body and following them (CompositeBodies; docs/ADAPTIVE.md "Coupled
 // runs"). The same case file as the uniform coupled run; what the adaptive coupling does not
-// have is refused by key: periodic axes, coupling.body_update = "implicit", coupling.lubrication,
-// bodies lighter than the fluid, --restart. coupling.virtual_mass, the gap fade and
+// have is refused by key: coupling.body_update = "implicit", coupling.lubrication, bodies
+// lighter than the fluid, --restart, and bodies within reach of a periodic face (no periodic
+// images on the composite grid yet; periodic sides are fine with the bodies clear of them). coupling.virtual_mass, the gap fade and
 // coupling.static_cells_inactive do not apply (logged). Outputs: series.csv, bodies.csv,
 // body_names.csv, fields_NNNNN.vdb with the solid fraction `solid` (no XDMF).
 #include "engine/Parameters.h"

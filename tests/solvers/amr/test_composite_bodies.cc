@@ -1,9 +1,10 @@
 // DEM bodies on the composite (adaptive) grid (solvers/amr/CompositeBodies.h, AdaptiveCoupledRun.h):
 // the indicator of a level-set body of any shape against its closed-form volume, the band the
-// grid refines around it, the refusal of a body that left its band, and `hfdib run` of the
-// coupled settling sphere (assets/cases/coupled/settling_sphere.toml) on 3 levels against ten
+// grid refines around it, the refusal of a body that left its band, and `hfdib run` of coupled
+// cases on 3 levels: the settling sphere (assets/cases/coupled/settling_sphere.toml) against ten
 // Cate et al. (2002) E4, against the sphere-only coupling (MovingSphere) and, after landing,
-// against the buoyant weight its contact must carry.
+// against the buoyant weight its contact must carry; two spheres side by side; a fixed sphere
+// in a stream against the drag validation's FixedSphereCase.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -17,6 +18,7 @@
 #include "geometry/Shapes.h"
 #include "solvers/Simulation.h"
 #include "solvers/amr/CompositeBodies.h"
+#include "solvers/amr/FixedSphereCase.h"
 #include "solvers/amr/SettlingSphereCase.h"
 #include "solvers/coupling/BodyDistance.h"
 #include "solvers/coupling/CoupledSystem.h"
@@ -217,7 +219,7 @@ TEST(AdaptiveCoupled, SpherePairSettlesAsMirrorImages) {
              "{:+.2f} % of the buoyant weight\n",
              asymmetry, uMax, 100 * vsTenCate, 100 * restA, 100 * restB);
   // The grid, the bodies and the box are symmetric about x = 100 mm and every sum over a body's
-  // leaves runs in the same order for both: round-off (measured 5.6e-13).
+  // leaves runs in the same order for both: round-off (measured 1e-13 to 6e-13 over runs).
   EXPECT_LT(asymmetry, 1e-9);
   // Each sphere as the single one (8 %, see above); the neighbour at 6.7 D instead of a wall at
   // 3.3 D changes u_max by -0.9 % (measured).
@@ -232,6 +234,52 @@ TEST(AdaptiveCoupled, SpherePairSettlesAsMirrorImages) {
                          0.08, "1", std::abs(vsTenCate) < 0.08);
   test::recordValidation("amr_coupled_pair_E4_6cpd", "rest_contact_force_rel_error", restA, 0,
                          0.05, "1", std::abs(restA) < 0.05);
+}
+
+// A fixed body from the case file (assets/cases/coupled/fixed_sphere_re20_adaptive.toml: inlet,
+// outlet, periodic sides, 3 levels, band 6) against the adaptive grid's drag validation set up
+// in code (FixedSphereCase: the same box, grid and forcing, validated at +0.43 % of the uniform
+// grid with 7.4x fewer cells, tests/solvers/amr/test_adaptive_sphere.cc).
+TEST(AdaptiveCoupled, FixedSphereFromTheCaseFile) {
+  ParameterSet p = makeParameterSet();
+  const std::string source =
+      std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/fixed_sphere_re20_adaptive.toml";
+  p.readFile(source);
+  for (const char* o : {"output.fields_interval=0", "output.progress_every=100000"})
+    p.applyOverride(o);
+  RunOptions options;
+  options.caseSource = source;
+  options.outputDir = test::validationDir("amr_coupled_fixed_sphere");
+  setVerbosity("quiet");
+  const RunSummary run = runCase(p, options);
+  const test::CsvTable t = test::readCsv(options.outputDir + "/bodies.csv");
+  const auto time = t.values("time"), fx = t.values("hydro_fx"), fy = t.values("hydro_fy");
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < time.size(); ++i)
+    if (time[i] >= 0.8 * 15.0) {  // the last fifth, as FixedSphereCase
+      sum += fx[i];
+      ++n;
+    }
+  const double cd = sum / n / (0.5 * std::numbers::pi * 0.25);
+  FixedSphereCase c;
+  c.reynolds = 20;
+  c.advection = "central";
+  c.levels = 3;
+  c.bandCells = 6;
+  const FixedSphereResult ref = runFixedSphere(c);
+  const double diff = cd / ref.dragCoefficient - 1;
+  fmt::print("fixed sphere Re 20 from the case file: C_D {:.4f} on {} leaves; FixedSphereCase "
+             "{:.4f} on {}: {:+.3f} %; lateral force {:.1e} N\n",
+             cd, run.fluidCells, ref.dragCoefficient, ref.cells, 100 * diff, fy.back());
+  EXPECT_EQ(run.fluidCells, ref.cells);  // the same grid
+  // The same discretisation; the case file starts from rest (FixedSphereCase from the uniform
+  // stream) and takes the closed-form sphere's curvature at each leaf instead of 1/R: measured
+  // +0.03 %, bounded at 0.2 %.
+  EXPECT_LT(std::abs(diff), 0.002);
+  EXPECT_LT(std::abs(fy.back()), 1e-6 * fx.back());
+  test::recordValidation("amr_coupled_fixed_sphere_re20", "cd_rel_diff_vs_fixed_sphere_case", diff,
+                         0, 0.002, "1", std::abs(diff) < 0.002);
 }
 
 }  // namespace
