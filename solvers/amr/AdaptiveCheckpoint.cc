@@ -14,7 +14,7 @@ namespace hfdib {
 
 namespace {
 
-constexpr char kMagic[8] = {'H', 'F', 'D', 'I', 'B', 'A', 'M', '1'};
+constexpr char kMagic[8] = {'H', 'F', 'D', 'I', 'B', 'A', 'M', '2'};
 
 template <typename T>
 void put(std::ostream& out, const T& v) {
@@ -51,6 +51,10 @@ void CompositeFluid::saveState(std::ostream& out) const {
   std::vector<double> dq;
   for (const auto& q : dq_) dq.insert(dq.end(), q.begin(), q.end());
   putArray(out, dq);
+  std::vector<double> guess = phiPrev_;
+  guess.resize(u_[0].size(), 0.0);  // none yet: zeros, as the solve would start
+  putArray(out, guess);
+  put(out, uint8_t(phiPrev_.empty() ? 0 : 1));
   put(out, uint64_t(carriedLeaves_.size()));
   for (const int64_t c : carriedLeaves_) {
     put(out, c);
@@ -75,6 +79,11 @@ void CompositeFluid::loadState(std::istream& in, const std::string& source) {
   getArray(in, dq, source);
   for (size_t i = 0; i < dq_.size(); ++i)
     for (int k = 0; k < 4; ++k) dq_[i][k] = dq[4 * i + k];
+  phiPrev_.assign(u_[0].size(), 0.0);
+  getArray(in, phiPrev_, source);
+  uint8_t haveGuess = 0;
+  get(in, haveGuess);
+  if (!haveGuess) phiPrev_.clear();
   uint64_t carried = 0;
   get(in, carried);
   for (int a = 0; a < 3; ++a) std::fill(carry_[a].begin(), carry_[a].end(), 0.0);
@@ -147,6 +156,10 @@ std::unique_ptr<CompositeFluid> readAdaptiveCheckpoint(
         "case has {} x {} x {} of {} m on {}",
         path, cells[0], cells[1], cells[2], voxel, lv, finestCells[0], finestCells[1],
         finestCells[2], finestVoxel, levels));
+  if (leaves == 0 || leaves > uint64_t(cells[0]) * uint64_t(cells[1]) * uint64_t(cells[2]))
+    throw InputError(fmt::format("checkpoint '{}' is corrupt: {} leaves in a box of {} x {} x {} "
+                                 "finest cells",
+                                 path, leaves, cells[0], cells[1], cells[2]));
   // The hierarchy again: a cell is refined where a finer leaf lies in it.
   std::vector<AmrLeaf> saved(leaves);
   std::vector<std::set<Coord3>> refined(static_cast<size_t>(levels));

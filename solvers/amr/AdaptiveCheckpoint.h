@@ -2,7 +2,10 @@
 // checkpoint.bin of an adaptive-grid fluid run (`hfdib run` with refinement.levels > 1 and
 // case.solver = "fluid"; `--restart`): the hierarchy's leaves, the fluid's state
 // (CompositeFluid::saveState) and the run's snapshot counter, written atomically. A restart
-// rebuilds the same hierarchy from the leaves and continues bit for bit (tested).
+// rebuilds the same hierarchy from the leaves and continues bit for bit (tested). Not saved: the
+// momentum multigrid's set-up step (CompositeFluidSettings::momentumMultigrid, not a case-file
+// option), which a restart builds for its first step; with it a restart is exact only to the
+// solver tolerance.
 #include <array>
 #include <memory>
 #include <string>

@@ -132,11 +132,13 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
         "times of the explicit coupling without virtual mass (the adaptive grid's)",
         at(p, "coupling.relaxation_fraction"), r.relaxationFraction,
         CompositeBodies::kMaxStepOverRelaxation));
-  // The level sets reach past the refined band (band + buffer + 2 cells), so that the band is
-  // taken from the distance rather than from the bounding sphere.
+  // The level sets reach past the refined band: band + buffer + 3 cells, so that the distance
+  // bound (half width less one level-set voxel, h / 2) exceeds band + buffer + sqrt(3) h, the
+  // threshold of the level-1 cells: the band comes from the distance rather than from the
+  // bounding sphere (with + 2 every level-1 cell within the bounding sphere was refined).
   r.dem = std::make_unique<dem::DemCase>(
       p, fs::path(options.caseSource).parent_path().string(),
-      detail::couplingShapes(r.fc.voxelSize, r.band + r.buffer + 2));
+      detail::couplingShapes(r.fc.voxelSize, r.band + r.buffer + 3));
   detail::checkCoupledGeometry(p, r.fc, *r.dem);
   try {
     checkClearOfPeriodicFaces(r, false);
@@ -273,7 +275,16 @@ RunSummary loop(Run& r, const RunOptions& options) {
   Vec3d m = adaptive::maxSpeeds(*r.fluid);
   while (!(r.tc.maxSteps > 0 && r.fluid->steps() >= r.tc.maxSteps) &&
          r.tc.endTime - r.fluid->time() > 1e-12 * std::max(1.0, r.tc.endTime)) {
-    if (regridDue(r)) regrid(r);
+    if (regridDue(r)) {
+      try {
+        regrid(r);
+      } catch (const SimulationError& e) {
+        throw SimulationError(fmt::format("{} (regrid at t = {:.6g} s); stopping. Last good "
+                                          "snapshot: {}",
+                                          detail::nameBodies(e.what(), *r.dem, false),
+                                          r.fluid->time(), lastGood));
+      }
+    }
     const double dt = stepOf(r, m);
     const double U = detail::referenceSpeed(r.fc, m);
     const int sub = stepChecked(r, dt, lastGood);

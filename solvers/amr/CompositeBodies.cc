@@ -12,6 +12,7 @@
 #include "engine/Errors.h"
 #include "solvers/coupling/BodyDistance.h"
 #include "solvers/coupling/CoupledSystem.h"
+#include "solvers/amr/MovingSphere.h"
 #include "solvers/coupling/VolumeFraction.h"
 
 namespace hfdib {
@@ -236,19 +237,19 @@ void CompositeBodies::regridded(const CompositeFluid& old, const CompositeFluid&
   const AmrHierarchy& to = fluid.grid().hierarchy();
   lastOwner_.clear();
   for (size_t b = 0; b < leaves_.size(); ++b) {
+    Vec3d p, l;
+    insideMomentumAcrossRegrid(from, fluid, leaves_[b].forced, leaves_[b].lambda,
+                               forcingCentre_[b], p, l);
+    const Vec3 moved = dem_.bodies()[b].state.position - toEigen(forcingCentre_[b]);
+    inside_[b] = {p, fromEigen(toEigen(l) - moved.cross(toEigen(p)))};
+    // The leaves found again own their carried source (regridFrom moves it with them; the
+    // others' is dropped); a core leaf that the new grid refines or merges is left out (-1).
     for (ForcedLeaf& fl : leaves_[b].forced) {
       const AmrLeaf& lf = from.leaf(size_t(fl.leaf));
       fl.leaf = to.lookup(lf.level, lf.cell);
-      if (fl.leaf < 0)
-        throw SimulationError(fmt::format(
-            "body {}: a leaf of the body (level {}, cell {} {} {}) is not in the new grid (the "
-            "regrid must keep the bodies' leaves)",
-            b, lf.level, lf.cell[0], lf.cell[1], lf.cell[2]));
-      lastOwner_[fl.leaf] = int(b);
+      if (fl.leaf >= 0) lastOwner_[fl.leaf] = int(b);
+      else fl.leaf = -1;
     }
-    const Inside in = insideMomentum(fluid, b, forcingCentre_[b]);
-    const Vec3 moved = dem_.bodies()[b].state.position - toEigen(forcingCentre_[b]);
-    inside_[b] = {in.p, fromEigen(toEigen(in.l) - moved.cross(toEigen(in.p)))};
   }
 }
 
@@ -303,7 +304,8 @@ std::vector<double> CompositeBodies::solidFraction(size_t leafCount) const {
   std::vector<double> s(leafCount, 0.0);
   for (const BodyLeaves& bl : leaves_)
     for (size_t k = 0; k < bl.forced.size(); ++k)
-      if (size_t(bl.forced[k].leaf) < leafCount) s[bl.forced[k].leaf] = bl.lambda[k];
+      if (bl.forced[k].leaf >= 0 && size_t(bl.forced[k].leaf) < leafCount)
+        s[bl.forced[k].leaf] = bl.lambda[k];
   return s;
 }
 

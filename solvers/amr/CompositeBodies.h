@@ -12,7 +12,9 @@
 //     lies deepest in (smallest phi). Volume forcing: weight lambda, with the carried source.
 //  2. the fluid steps with that forcing;
 //  3. each body's load, from its own leaves' forcing (and the carried source of the leaves it
-//     has just left) and the change of the fluid momentum inside it:
+//     has just left) and the change of the fluid momentum inside it (a leaf that passes from
+//     one body to another between steps brings its carried source along: the total is kept,
+//     the split between two touching bodies is off by that leaf's source for a step):
 //       F = rho_f (-sum_c f_c + (I^n - I^(n-1)) / dt),  T likewise with the arms r_c x f_c;
 //  4. the DEM advances by dt in sub-steps with the load and the buoyancy -rho_f V g held, and
 //     adds the weight and the contacts.
@@ -60,8 +62,9 @@ class CompositeBodies {
   size_t applyForcing(CompositeFluid& fluid);
   /// Steps 3 and 4 after fluid.step(dt); returns the DEM's sub-steps.
   int advance(const CompositeFluid& fluid, double dt);
-  /// After fluid.regridFrom(old): the last step's leaves found again in the new grid, and the
-  /// inside momenta taken there (as MovingSphere::regridded).
+  /// After fluid.regridFrom(old): the inside momenta of the last step's leaves taken on the new
+  /// grid (insideMomentumAcrossRegrid, as MovingSphere::regridded), and the leaves found again
+  /// there as the owners of their carried source.
   void regridded(const CompositeFluid& old, const CompositeFluid& fluid);
 
   /// The refinement criterion of a band of `band` m around every body at its current pose.

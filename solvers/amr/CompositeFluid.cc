@@ -367,8 +367,14 @@ void CompositeFluid::project(std::vector<double>& ufStar,
   std::vector<double> div, gphi;
   divergence(ufStar, dq, div);
   for (double& d : div) d = -d / dt;
-  phi.assign(grid_->cellCount(), 0.0);
+  // The initial guess: the last step's increment (the pressure changes smoothly in time, so
+  // the solve starts closer; the uniform solver does the same).
+  if (phiPrev_.size() == grid_->cellCount())
+    phi = phiPrev_;
+  else
+    phi.assign(grid_->cellCount(), 0.0);
   const auto stats = pressureSolver_.solve(div, phi, s_.pressureTolerance, s_.maxIterations);
+  phiPrev_ = phi;
   if (!stats.converged)
     throw SimulationError(fmt::format(
         "composite fluid: the pressure solve did not converge in {} iterations (residual {:.3e})",
@@ -386,6 +392,7 @@ void CompositeFluid::projectInitial() {
   interpolateToFaces(u_, uf_, dq_);
   std::vector<double> phi;
   project(uf_, dq_, 1.0, phi);
+  phiPrev_.clear();  // a potential of the whole field, not a step's increment
 }
 
 void CompositeFluid::step(double dt) {

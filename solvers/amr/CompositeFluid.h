@@ -149,7 +149,8 @@ class CompositeFluid {
   double maxDivergence() const;
   int lastPressureIterations() const { return pressureIterations_; }
   /// The state a restart needs (velocities, face velocities and quarters, pressure, the
-  /// Adams-Bashforth history, the carried forcing, time and step; AdaptiveCheckpoint.cc), for a
+  /// Adams-Bashforth history, the carried forcing, the pressure solve's initial guess, time and
+  /// step; AdaptiveCheckpoint.cc), for a
   /// fluid on the same hierarchy. loadState throws InputError naming `source` on a mismatch.
   void saveState(std::ostream& out) const;
   void loadState(std::istream& in, const std::string& source);
@@ -205,6 +206,7 @@ class CompositeFluid {
   double operatorDt_ = 0;   // dt of the current viscous operator
   std::array<std::vector<double>, 3> u_, nPrev_;
   std::vector<double> uf_, p_;
+  std::vector<double> phiPrev_;  // the last projection's increment: the next solve's initial guess
   /// The coarse-fine faces (their indices) and, per face, its place in that list (-1: none).
   std::vector<size_t> cfFaces_;
   std::vector<int64_t> cfSlot_;

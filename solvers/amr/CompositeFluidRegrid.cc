@@ -62,6 +62,14 @@ void CompositeFluid::regridFrom(const CompositeFluid& old) {
   transferFaces(old);
   std::vector<double> phi;
   project(uf_, dq_, 1.0, phi);
+  // The next step's initial guess: the old grid's last increment, moved like the pressure (the
+  // regrid's own correction is not a pressure increment).
+  phiPrev_.assign(n, 0.0);
+  if (old.phiPrev_.size() == from.leafCount())
+    forEachIndex(n, [&](size_t c) {
+      const AmrLeaf& lf = to.leaf(c);
+      phiPrev_[c] = averageOver(from, old.phiPrev_, lf.level, lf.cell);
+    });
 }
 
 namespace {

@@ -40,6 +40,33 @@ void insideMomentum(const CompositeFluid& fluid, const SphereForcing& f, const V
 
 }  // namespace
 
+void insideMomentumAcrossRegrid(const AmrHierarchy& from, const CompositeFluid& fluid,
+                                const std::vector<ForcedLeaf>& forced,
+                                const std::vector<double>& lambda, const Vec3d& centre, Vec3d& p,
+                                Vec3d& l) {
+  const AmrHierarchy& to = fluid.grid().hierarchy();
+  const auto& u = fluid.velocity();
+  auto mean = [](const std::array<double, 8>& x) {
+    double s = 0;
+    for (double y : x) s += y;
+    return s / 8;
+  };
+  p = l = {0, 0, 0};
+  for (size_t k = 0; k < forced.size(); ++k) {
+    const AmrLeaf& lf = from.leaf(size_t(forced[k].leaf));
+    const double s = from.voxelSize(lf.level), vol = s * s * s;
+    const auto x = from.centre(size_t(forced[k].leaf));
+    const Vec3d r{x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};
+    Vec3d uc;
+    for (int a = 0; a < 3; ++a) uc[a] = combineOverCell(to, u[a], lf.level, lf.cell, mean);
+    const Vec3d rxu = cross(r, uc);
+    for (int a = 0; a < 3; ++a) {
+      p[a] += lambda[k] * vol * uc[a];
+      l[a] += lambda[k] * vol * rxu[a];
+    }
+  }
+}
+
 AmrHierarchy::Criterion sphereBandCriterion(const Vec3d& centre, double radius,
                                             double finestVoxel, double band) {
   return surfaceBandCriterion(
@@ -132,24 +159,12 @@ size_t MovingSphere::applyForcing(CompositeFluid& fluid) {
 
 void MovingSphere::regridded(const CompositeFluid& old, const CompositeFluid& fluid) {
   if (!started_) return;
-  // The last step's leaves and lambda, found again in the new grid: I and L of the same body
-  // region, so that the next difference sees neither the projection's change nor a lambda that
-  // moved with the body (leaves entering and leaving the region do not carry the same velocity).
-  const AmrHierarchy& from = old.grid().hierarchy();
-  const AmrHierarchy& to = fluid.grid().hierarchy();
-  SphereForcing same = forcing_;
-  for (ForcedLeaf& fl : same.forced) {
-    int64_t& c = fl.leaf;
-    const AmrLeaf& lf = from.leaf(size_t(c));
-    c = to.lookup(lf.level, lf.cell);
-    if (c < 0)
-      throw SimulationError(fmt::format(
-          "moving sphere: a leaf of the body (level {}, cell {} {} {}) is not in the new grid "
-          "(the regrid must keep the body's leaves)",
-          lf.level, lf.cell[0], lf.cell[1], lf.cell[2]));
-  }
+  // The last step's leaves and lambda, on the new grid: I and L of the same body region, so that
+  // the next difference sees neither the projection's change nor a lambda that moved with the
+  // body (leaves entering and leaving the region do not carry the same velocity).
   Vec3d p, l;
-  insideMomentum(fluid, same, forcingCentre_, p, l);
+  insideMomentumAcrossRegrid(old.grid().hierarchy(), fluid, forcing_.forced, forcing_.lambda,
+                             forcingCentre_, p, l);
   keepInside(p, l);
 }
 

@@ -70,6 +70,15 @@ SphereForcing sphereForcing(const AmrHierarchy& h, const Vec3d& centre, double r
                             const Vec3d& velocity, const Vec3d& spin,
                             SphereForcingMode mode = SphereForcingMode::Volume);
 
+/// sum lambda V u and sum lambda V r x u (r from `centre`) over forced leaves of the hierarchy
+/// `from`, with u taken on the new grid of `fluid` (after fluid.regridFrom): each old leaf's
+/// volume mean of the new field (its own value where the leaf exists in both grids). For the
+/// inside momentum of a body across a regrid, where the coarse leaves of its core may change.
+void insideMomentumAcrossRegrid(const AmrHierarchy& from, const CompositeFluid& fluid,
+                                const std::vector<ForcedLeaf>& forced,
+                                const std::vector<double>& lambda, const Vec3d& centre, Vec3d& p,
+                                Vec3d& l);
+
 class MovingSphere {
  public:
   /// Densities in kg/m^3; gravity in m/s^2. InputError for rho_p / rho_f <= 1.
@@ -83,7 +92,8 @@ class MovingSphere {
   /// After the fluid was regridded (fluid.regridFrom(old), which projects the transferred
   /// field): I and L of the last step's leaves and lambda taken again on the new grid, so that
   /// the next load differences two values of the same field over the same region rather than
-  /// the projection's change. SimulationError if a leaf of the body is not in the new grid.
+  /// the projection's change (insideMomentumAcrossRegrid: a leaf of the body's core that the new
+  /// grid refines or merges takes the new field's mean over it).
   void regridded(const CompositeFluid& old, const CompositeFluid& fluid);
 
   /// A prescribed motion: the velocity and spin stay as set; advance() still computes the load

@@ -19,6 +19,7 @@
 #include "solvers/Simulation.h"
 #include "solvers/amr/CompositeBodies.h"
 #include "solvers/amr/FixedSphereCase.h"
+#include "solvers/amr/MovingSphere.h"
 #include "solvers/amr/SettlingSphereCase.h"
 #include "solvers/coupling/BodyDistance.h"
 #include "solvers/coupling/CoupledSystem.h"
@@ -33,11 +34,12 @@ constexpr double kH = 1e-3;  // finest cell, m
 const Vec3 kSemiAxes(6e-3, 4e-3, 3e-3);
 
 /// A DEM with one ellipsoid (semi-axes 6, 4, 3 h), off the grid's symmetry and turned 30 degrees
-/// about (1, 1, 0), its level set at voxel h/2 with a band of 6 h (band 4 + buffer 2).
+/// about (1, 1, 0), its level set at voxel h/2 with a band of 9 h (as a coupled run builds it
+/// for band 4 + buffer 2: band + buffer + 3 cells).
 struct Ellipsoid {
   dem::DemSystem dem{dem::DemOptions{}};
   Ellipsoid() {
-    const LevelSet ls = buildLevelSet(EllipsoidShape{kSemiAxes}, {12, 12});
+    const LevelSet ls = buildLevelSet(EllipsoidShape{kSemiAxes}, {12, 18});
     const int shape = dem.addShape(dem::makeContactShape("ellipsoid", ls, 0.5 * kH));
     dem::Material m;
     m.density = 2000;
@@ -102,6 +104,63 @@ TEST(CompositeBodies, RefusesABodyThatLeftItsBand) {
   EXPECT_THROW(bodyLeaves(*h, coupling::immersedBody(e.dem, 0),
                           e.dem.shapes()[0].boundingRadius, 0),
                SimulationError);
+}
+
+TEST(CompositeBodies, RegridAcrossACoarseCore) {
+  // A sphere of 24 cells across with a band of 2 + 1 cells: its core is coarse, and moved by
+  // 1.5 cells the new grid refines and merges some core leaves. The inside momentum of the last
+  // step's leaves must be taken on the new grid all the same (insideMomentumAcrossRegrid): in a
+  // uniform stream it is the same sum lambda V U before and after, to round-off.
+  dem::DemOptions o;
+  o.closedFormSpheres = true;
+  dem::DemSystem dem(o);
+  const double R = 12 * kH;
+  const int shape = dem.addShape(dem::makeContactShape(
+      "ball", buildLevelSet(SphereShape{R}, {24, 12}), 2 * kH));
+  dem::Material m;
+  m.density = 2000;
+  dem.addBody(shape, dem.addMaterial(m), Vec3(32.3e-3, 31.6e-3, 32.2e-3), dem::Quat::Identity());
+  CompositeBodies bodies(dem, 1000);
+  std::array<BoundaryType, 6> types;
+  types.fill(BoundaryType::Periodic);
+  CompositeFluidSettings s;
+  for (auto& f : s.faces) f.type = BoundaryType::Periodic;
+  auto fluidAround = [&] {
+    auto h = AmrHierarchy::build({64, 64, 64}, {true, true, true}, kH, 3,
+                                 bodies.bandCriterion(kH, 3 * kH));
+    auto f = std::make_unique<CompositeFluid>(std::make_shared<CompositeGrid>(h, types), s);
+    for (auto& v : f->velocity()[0]) v = 0.01;
+    return f;
+  };
+  auto before = fluidAround();
+  before->projectInitial();
+  const BodyLeaves leaves = bodyLeaves(before->grid().hierarchy(), coupling::immersedBody(dem, 0),
+                                       dem.shapes()[0].boundingRadius, 0);
+  size_t core = 0;
+  for (const ForcedLeaf& f : leaves.forced)
+    if (before->grid().hierarchy().leaf(f.leaf).level > 0) ++core;
+  bodies.applyForcing(*before);
+  dem.bodies()[0].state.position.x() += 1.5 * kH;
+  auto after = fluidAround();
+  after->regridFrom(*before);
+  EXPECT_NO_THROW(bodies.regridded(*before, *after));
+  const Vec3d X{32.3e-3, 31.6e-3, 32.2e-3};
+  Vec3d p0, l0, p1, l1;
+  insideMomentumAcrossRegrid(before->grid().hierarchy(), *before, leaves.forced, leaves.lambda, X,
+                             p0, l0);
+  insideMomentumAcrossRegrid(before->grid().hierarchy(), *after, leaves.forced, leaves.lambda, X,
+                             p1, l1);
+  size_t lost = 0;
+  for (const ForcedLeaf& f : leaves.forced) {
+    const AmrLeaf& lf = before->grid().hierarchy().leaf(f.leaf);
+    if (after->grid().hierarchy().lookup(lf.level, lf.cell) < 0) ++lost;
+  }
+  fmt::print("coarse core: {} of {} forced leaves coarse, {} not leaves of the new grid; inside "
+             "momentum {:.9e} -> {:.9e}\n",
+             core, leaves.forced.size(), lost, p0[0], p1[0]);
+  EXPECT_GT(core, 0u);
+  EXPECT_GT(lost, 0u);  // the case the regrid used to refuse
+  EXPECT_NEAR(p1[0] / p0[0], 1.0, 1e-9);
 }
 
 TEST(CompositeBodies, RefusesABodyLighterThanTheFluid) {
