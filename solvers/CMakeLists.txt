@@ -22,6 +22,7 @@ add_library(hfdib_solvers
   coupling/SharedFaces.cc
   coupling/StaticWalls.cc
   coupling/CoupledSystem.cc
+  coupling/VirtualMass.cc
   RunLoop.cc
   RunOutput.cc
   BodySeries.cc

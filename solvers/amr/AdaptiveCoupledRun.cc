@@ -126,12 +126,14 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
   r.regridEvery = p.getInt("refinement.regrid_every");
   r.maxBodyCells = p.getReal("coupling.max_body_cells");
   r.relaxationFraction = p.getReal("coupling.relaxation_fraction");
-  if (r.relaxationFraction > CompositeBodies::kMaxStepOverRelaxation)
+  // As CompositeBodies::maxStepOverRelaxation().
+  const double maxStep = p.getReal("coupling.virtual_mass") > 0 ? 1.0 : 2.0;
+  if (r.relaxationFraction > maxStep)
     throw InputError(fmt::format(
         "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "
-        "times of the explicit coupling without virtual mass (the adaptive grid's)",
-        at(p, "coupling.relaxation_fraction"), r.relaxationFraction,
-        CompositeBodies::kMaxStepOverRelaxation));
+        "times of the explicit coupling with coupling.virtual_mass = {}",
+        at(p, "coupling.relaxation_fraction"), r.relaxationFraction, maxStep,
+        p.getReal("coupling.virtual_mass")));
   // The level sets reach past the refined band: band + buffer + 3 cells, so that the distance
   // bound (half width less one level-set voxel, h / 2) exceeds band + buffer + sqrt(3) h, the
   // threshold of the level-1 cells: the band comes from the distance rather than from the
@@ -146,7 +148,8 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
     throw InputError(detail::nameBodies(e.what(), *r.dem, false));
   }
   try {
-    r.bodies = std::make_unique<CompositeBodies>(r.dem->system(), r.fc.density);
+    r.bodies = std::make_unique<CompositeBodies>(r.dem->system(), r.fc.density,
+                                                 p.getReal("coupling.virtual_mass"));
   } catch (const InputError& e) {
     throw InputError(detail::nameBodies(e.what(), *r.dem, true));
   }
@@ -164,12 +167,12 @@ double stepOf(const Run& r, const Vec3d& m) {
   const double dt = adaptive::timeStep(r.tc, r.fc, m, left);
   const double tau = r.bodies->minRelaxationTime(r.fc.viscosity);
   if (r.tc.dtFixed > 0) {
-    if (r.tc.dtFixed > CompositeBodies::kMaxStepOverRelaxation * tau)
+    if (r.tc.dtFixed > r.bodies->maxStepOverRelaxation() * tau)
       throw InputError(fmt::format(
           "time.dt_fixed = {} s exceeds {} x the shortest rotational relaxation time "
           "(rho_p/rho_f) r^2 / (15 nu) = {:.4g} s of a free body: the explicit coupling is "
           "unstable there",
-          r.tc.dtFixed, CompositeBodies::kMaxStepOverRelaxation, tau));
+          r.tc.dtFixed, r.bodies->maxStepOverRelaxation(), tau));
     return dt;
   }
   const double travel = detail::travelLimitedStep(r.bodies->maxBodySpeed(), r.maxAcceleration,
@@ -243,9 +246,6 @@ void logSetup(const ParameterSet& p, const Run& r) {
   logger().info("adaptive coupling: band {} + buffer {} finest cells around the bodies; "
                 "shortest rotational relaxation time {:.4g} s",
                 r.band, r.buffer, r.bodies->minRelaxationTime(r.fc.viscosity));
-  if (p.getReal("coupling.virtual_mass") > 0)
-    logger().info("coupling.virtual_mass is not used on the adaptive grid (explicit update "
-                  "without virtual mass: bodies heavier than the fluid)");
   if (r.oc.xdmf) logger().info("adaptive runs write VDB snapshots only (output.xdmf is ignored)");
   if (r.tc.steadyTolerance > 0) logger().warn("time.steady_tolerance is not used in coupled runs");
 }

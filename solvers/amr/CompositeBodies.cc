@@ -103,18 +103,19 @@ BodyLeaves bodyLeaves(const AmrHierarchy& h, const coupling::ImmersedBody& body,
   return out;
 }
 
-CompositeBodies::CompositeBodies(dem::DemSystem& dem, double fluidDensity)
-    : dem_(dem), rhoF_(fluidDensity) {
+CompositeBodies::CompositeBodies(dem::DemSystem& dem, double fluidDensity, double virtualMass)
+    : dem_(dem), rhoF_(fluidDensity), vm_(virtualMass) {
   for (size_t i = 0; i < dem.bodies().size(); ++i) {
     const dem::RigidBody& b = dem.bodies()[i];
     if (!b.movesFreely()) continue;
     const double ratio = b.mass / (fluidDensity * dem.shapes()[b.shape].volume);
-    if (!(ratio > 1))
+    const bool ok = virtualMass > 0 ? ratio >= minDensityRatio() : ratio > minDensityRatio();
+    if (!ok)
       throw InputError(fmt::format(
           "body {}: density ratio rho_p / rho_f = {:.4g}: on the adaptive grid (refinement.levels "
-          "> 1) the coupling is explicit without virtual mass, measured stable for rho_p / rho_f "
-          "> 1 only (docs/ADAPTIVE.md); use refinement.levels = 1 for lighter bodies",
-          i, ratio));
+          "> 1) the explicit coupling is measured stable for rho_p / rho_f {} {} (coupling."
+          "virtual_mass = {}; docs/ADAPTIVE.md)",
+          i, ratio, virtualMass > 0 ? ">=" : ">", minDensityRatio(), virtualMass));
   }
   markRegrid();
 }
@@ -205,20 +206,18 @@ int CompositeBodies::advance(const CompositeFluid& fluid, double dt) {
     const auto it = lastOwner_.find(r.leaf);
     if (it != lastOwner_.end()) add(size_t(it->second), r.leaf, r.rate);
   }
-  std::vector<Vec3> force(n), torque(n);
   std::vector<Inside> now(n);
   loads_.assign(n, {});
-  const Vec3 g = dem_.gravity();
   for (size_t b = 0; b < n; ++b) {
     now[b] = insideMomentum(fluid, b, forcingCentre_[b]);
     const Vec3 dp = toEigen(now[b].p) - toEigen(inside_[b].p);
     const Vec3 dl = toEigen(now[b].l) - toEigen(inside_[b].l);
     loads_[b].force = rhoF_ * (-sumF[b] + dp / dt);
     loads_[b].torque = rhoF_ * (-sumT[b] + dl / dt);
-    const double volume = dem_.shapes()[dem_.bodies()[b].shape].volume;
-    force[b] = loads_[b].force - rhoF_ * volume * g;  // the DEM adds m g
-    torque[b] = loads_[b].torque;
   }
+  // Less the buoyancy (the DEM adds m g), with the virtual-mass terms.
+  std::vector<Vec3> force, torque;
+  vm_.demLoads(dem_, loads_, rhoF_, force, torque);
   const int sub = dem_.advance(dt, &force, &torque);
   lastOwner_.clear();
   for (size_t b = 0; b < n; ++b) {

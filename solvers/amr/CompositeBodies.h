@@ -18,9 +18,11 @@
 //       F = rho_f (-sum_c f_c + (I^n - I^(n-1)) / dt),  T likewise with the arms r_c x f_c;
 //  4. the DEM advances by dt in sub-steps with the load and the buoyancy -rho_f V g held, and
 //     adds the weight and the contacts.
-// The explicit update has no virtual mass here: free bodies need rho_p / rho_f > 1 (as
-// MovingSphere; measured stable there), and dt at most 2 rotational relaxation times (the
-// uniform explicit coupling's measured limit without virtual mass).
+// The explicit update takes the virtual mass of the uniform coupling (VirtualMass.h, coefficient
+// C, default 8 from coupling.virtual_mass): with it free bodies down to rho_p / rho_f = 0.01 and
+// dt up to 1 rotational relaxation time (the uniform coupling's measured limits; on this grid
+// measured for rising spheres, docs/VALIDATION.md); without it (C = 0, as MovingSphere)
+// rho_p / rho_f > 1 and dt up to 2 relaxation times.
 //
 // Refinement: bandCriterion(h, band) refines every cell that may hold a point within `band` of a
 // body's surface, from a 1-Lipschitz lower bound of the distance (surfaceBandCriterion):
@@ -36,6 +38,7 @@
 #include "engine/AmrHierarchy.h"
 #include "solvers/amr/CompositeFluid.h"
 #include "solvers/coupling/ImmersedBoundary.h"
+#include "solvers/coupling/VirtualMass.h"
 #include "solvers/dem/DemSystem.h"
 
 namespace hfdib {
@@ -54,9 +57,9 @@ BodyLeaves bodyLeaves(const AmrHierarchy& h, const coupling::ImmersedBody& body,
 
 class CompositeBodies {
  public:
-  /// fluidDensity in kg/m^3. InputError for a free body with rho_p / rho_f <= 1 (named "body
-  /// i", as the uniform coupling's messages).
-  CompositeBodies(dem::DemSystem& dem, double fluidDensity);
+  /// fluidDensity in kg/m^3; virtualMass: C (0: none). InputError for a free body with
+  /// rho_p / rho_f below minDensityRatio() (named "body i", as the uniform coupling's messages).
+  CompositeBodies(dem::DemSystem& dem, double fluidDensity, double virtualMass = 0);
 
   /// Step 1 on the fluid's grid; returns the number of forced leaves.
   size_t applyForcing(CompositeFluid& fluid);
@@ -82,8 +85,10 @@ class CompositeBodies {
   double minRelaxationTime(double viscosity) const;
   /// Largest body speed plus spin times bounding radius, m/s.
   double maxBodySpeed() const;
-  /// The measured limit of the step in relaxation times (see the file comment).
-  static constexpr double kMaxStepOverRelaxation = 2.0;
+  /// The measured limits (see the file comment): the lightest free body, rho_p / rho_f (with
+  /// C = 0 the ratio must exceed it), and the longest step in rotational relaxation times.
+  double minDensityRatio() const { return vm_.coefficient() > 0 ? 0.01 : 1.0; }
+  double maxStepOverRelaxation() const { return vm_.coefficient() > 0 ? 1.0 : 2.0; }
 
  private:
   struct Inside {
@@ -93,6 +98,7 @@ class CompositeBodies {
 
   dem::DemSystem& dem_;
   double rhoF_;
+  coupling::VirtualMass vm_;
   std::vector<BodyLeaves> leaves_;        // per body, this step's
   std::vector<size_t> offset_;            // where each body's leaves start in the fluid's list
   std::vector<Vec3d> forcingCentre_;      // each body's centre when leaves_ was built

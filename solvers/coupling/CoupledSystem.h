@@ -27,6 +27,7 @@
 
 #include "solvers/coupling/ImmersedBoundary.h"
 #include "solvers/coupling/StaticWalls.h"
+#include "solvers/coupling/VirtualMass.h"
 #include "solvers/dem/DemSystem.h"
 #include "solvers/fluid/FluidSolver.h"
 
@@ -74,11 +75,11 @@ class CoupledSystem {
   /// 0.1 %; 16 tau is 6.6 % off).
   double minDensityRatio() const {
     if (update_ == BodyUpdate::Implicit) return 0.5;
-    return virtualMass_ > 0 ? 0.01 : 1.0;
+    return virtualMass_.coefficient() > 0 ? 0.01 : 1.0;
   }
   double maxStepOverRelaxation() const {
     if (update_ == BodyUpdate::Implicit) return 8.0;
-    return virtualMass_ > 0 ? 1.0 : 2.0;
+    return virtualMass_.coefficient() > 0 ? 1.0 : 2.0;
   }
 
   /// Each body's hydrodynamic load: the forcing's, plus for a static body whose inside is left
@@ -116,20 +117,15 @@ class CoupledSystem {
 
  private:
   void syncBodies();
-  /// The loads handed to the DEM for this step: hydrodynamic load and buoyancy, with the
-  /// virtual-mass terms (see the file comment).
-  void demLoads(std::vector<Vec3>& force, std::vector<Vec3>& torque);
   /// The relaxation time of body i (1e300 where nu = 0).
   double relaxationTime(size_t i) const;
 
   FluidSolver& fluid_;
   dem::DemSystem& dem_;
   double density_;
-  double virtualMass_;
+  VirtualMass virtualMass_;  // the loads handed to the DEM (buoyancy, virtual-mass terms)
   BodyUpdate update_;
   ImmersedBoundary ib_;
-  /// a* and alpha* of each body: the accelerations its last load gave (world frame).
-  std::vector<Vec3> acceleration_, angularAcceleration_;
   std::vector<ImmersedBody> bodies_;
   std::unique_ptr<StaticWalls> walls_;  // the cores of static bodies (none unless carved)
   std::vector<HydroLoad> loads_;

@@ -209,7 +209,8 @@ add_test(NAME app_coupled_adaptive COMMAND bash -c "set -e; rm -rf ${OUT}/couple
 set_tests_properties(app_coupled_adaptive PROPERTIES LABELS app TIMEOUT 120)
 hfdib_app_test(coupled_adaptive_periodic 2 "body.ball: its centre 0.016 m along x is within 0.021[0-9]* m .* of a periodic face" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --set boundary.x_min.type=periodic --set boundary.x_max.type=periodic)
 hfdib_app_test(coupled_adaptive_implicit 2 "coupling.body_update = \"implicit\": the adaptive grid \\(refinement.levels > 1\\) has the explicit update only" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --set coupling.body_update=implicit)
-hfdib_app_test(coupled_adaptive_light_body 2 "coupled_tiny.toml:[0-9]+: body.ball: density ratio rho_p / rho_f = 0.9375: on the adaptive grid" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --set material.nylon.density=900)
+hfdib_app_test(coupled_adaptive_light_body 2 "coupled_tiny.toml:[0-9]+: body.ball: density ratio rho_p / rho_f = 0.005208: on the adaptive grid .* >= 0.01" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --set material.nylon.density=5)
+hfdib_app_test(coupled_adaptive_light_body_no_virtual_mass 2 "body.ball: density ratio rho_p / rho_f = 0.9375: on the adaptive grid .* > 1 \\(coupling.virtual_mass = 0" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --set material.nylon.density=900 --set coupling.virtual_mass=0)
 hfdib_app_test(coupled_adaptive_dry_run 0 "dry run: case is valid; 1 bodies, [0-9]+ leaves, first time step" run ${CASES}/coupled_tiny.toml -o @OUT@ --set refinement.levels=2 --dry-run)
 # Checkpoint and restart of an adaptive run (3 levels, the wall band and regridding on the
 # vorticity every 5 steps):

@@ -217,11 +217,12 @@ TEST(AdaptiveCoupled, SettlingSphereLandsAndRests) {
   // 8 %: the sphere-only run's bound at 6 cells/D on this grid (test_moving_sphere.cc: 6.2 %
   // slow adaptive, 5.7 % on one level).
   EXPECT_LT(std::abs(vsTenCate), 0.08);
-  // The same coupling through the DEM (velocity Verlet with the load held) instead of the
-  // sphere's own update: measured 0.1 % apart at t = 0.1-0.2 s; 0.5 %.
+  // The same coupling through the DEM (velocity Verlet with the load held, the virtual mass of
+  // the case) instead of the sphere's own update (none): measured +0.045 % (-0.07 % without the
+  // virtual mass, whose terms cancel at a steady motion); 0.5 %.
   EXPECT_LT(std::abs(vsSphere), 0.005);
   // At rest: the speed below 1 % of u_inf, the contact force the buoyant weight within 2 % (the
-  // decaying wake above, measured +1.6 %).
+  // decaying wake above, measured +1.7 %; +1.6 % without the virtual mass).
   EXPECT_LT(std::abs(vz.back()), 0.01 * uInf);
   EXPECT_LT(std::abs(restForce), 0.02);
   EXPECT_NEAR(z.back(), 0.5 * D, 0.05 * D);
@@ -241,6 +242,52 @@ test::CsvTable bodyRows(const test::CsvTable& t, int id) {
   for (const auto& r : t.rows)
     if (r.size() > c && r[c] == id) out.rows.push_back(r);
   return out;
+}
+
+// Light spheres rise (the virtual mass, coupling.virtual_mass = 8 by default): the E4 sphere
+// with rho_p = 480 and 96 kg/m^3 (ratio 0.5 and 0.1) released at z = 30 mm, 0.6 s: up the box and
+// onto the lid. Without the virtual mass the explicit update is unstable below a ratio of 1.
+TEST(AdaptiveCoupled, LightSpheresRiseStably) {
+  const double D = 0.015, lid = 0.16;
+  for (const double rhoP : {480.0, 96.0}) {
+    ParameterSet p = makeParameterSet();
+    const std::string source =
+        std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/settling_sphere.toml";
+    p.readFile(source);
+    for (const std::string& o :
+         {std::string("refinement.levels=3"), fmt::format("material.nylon.density={}", rhoP),
+          std::string("body.sphere.position=[0.05,0.05,0.03]"), std::string("time.end=0.6"),
+          std::string("output.fields_interval=0"), std::string("output.progress_every=100000")})
+      p.applyOverride(o);
+    RunOptions options;
+    options.caseSource = source;
+    options.outputDir = test::validationDir(fmt::format("amr_coupled_rising_{:.0f}", rhoP));
+    setVerbosity("quiet");
+    runCase(p, options);
+    const test::CsvTable t = test::readCsv(options.outputDir + "/bodies.csv");
+    const auto z = t.values("z"), vz = t.values("vz"), vx = t.values("vx");
+    double uMax = 0, side = 0;
+    for (size_t i = 0; i < z.size(); ++i) {
+      if (z[i] < lid - 1.5 * D) uMax = std::max(uMax, vz[i]);
+      side = std::max(side, std::abs(vx[i]));
+    }
+    fmt::print("rising sphere, rho_p / rho_f = {:.2f}: u_max {:.4f} m/s, at the end z {:.5f} m "
+               "(lid - R = {:.5f}), vz {:.1e} m/s, largest |vx| {:.1e} m/s\n",
+               rhoP / 960, uMax, z.back(), lid - 0.5 * D, vz.back(), side);
+    // Stable: it rises, stays on the axis, and ends on the lid (its contact holds it there).
+    EXPECT_TRUE(std::isfinite(z.back()));
+    EXPECT_NEAR(z.back(), lid - 0.5 * D, 0.05 * D);
+    EXPECT_LT(side, 1e-9);
+    if (rhoP == 480.0) {
+      // Ratio 0.5 at Re 60: the unbounded Clift-Grace-Weber speed is 0.268 m/s; the uniform MAC
+      // coupling reads 0.242 m/s in this box at 6 cells/D (-10 %, docs/VALIDATION.md; E4 is -8 %
+      // there). 12 %.
+      const double err = uMax / 0.268 - 1;
+      EXPECT_LT(std::abs(err), 0.12);
+      test::recordValidation("amr_coupled_rising_ratio05", "u_rel_error_vs_unbounded_cgw", err, 0,
+                             0.12, "1", std::abs(err) < 0.12);
+    }
+  }
 }
 
 // Two spheres side by side (assets/cases/coupled/settling_pair_adaptive.toml: 100 mm apart in a
@@ -283,8 +330,8 @@ TEST(AdaptiveCoupled, SpherePairSettlesAsMirrorImages) {
   // Each sphere as the single one (8 %, see above); the neighbour at 6.7 D instead of a wall at
   // 3.3 D changes u_max by -0.9 % (measured).
   EXPECT_LT(std::abs(vsTenCate), 0.08);
-  // At rest each contact carries its sphere's buoyant weight; the wake of the pair decays more
-  // slowly than the single sphere's (measured +2.9 % at 2.5 s): 5 %.
+  // At rest each contact carries its sphere's buoyant weight; the pair's wake decays more slowly
+  // than the single sphere's (measured +1.9 % at 2.5 s; +2.9 % without the virtual mass): 5 %.
   EXPECT_LT(std::abs(restA), 0.05);
   EXPECT_LT(std::abs(restB), 0.05);
   test::recordValidation("amr_coupled_pair_E4_6cpd", "mirror_asymmetry", asymmetry, 0, 1e-9, "1",
