@@ -21,6 +21,7 @@
 #include "solvers/amr/AdaptiveRunParts.h"
 #include "solvers/amr/CompositeBodies.h"
 #include "solvers/amr/Regrid.h"
+#include "solvers/coupling/CoupledSystem.h"
 #include "solvers/dem/DemCase.h"
 
 namespace hfdib {
@@ -86,30 +87,6 @@ std::unique_ptr<CompositeFluid> fluidOnNewGrid(const Run& r, const CompositeFlui
       std::make_shared<CompositeGrid>(hier, adaptive::types(r.fc)), adaptive::settingsFromCase(r.fc));
 }
 
-/// Bodies keep clear of periodic faces: the composite grid has no periodic images of them, so
-/// a body's band and forced leaves must not reach across such a face. "body i" in the message.
-void checkClearOfPeriodicFaces(const Run& r, bool running) {
-  const double h = r.fc.voxelSize;
-  const dem::DemSystem& dem = r.dem->system();
-  for (size_t b = 0; b < dem.bodies().size(); ++b) {
-    const dem::RigidBody& body = dem.bodies()[b];
-    const double margin = dem.shapes()[body.shape].boundingRadius + (r.band + r.buffer + 2) * h;
-    for (int a = 0; a < 3; ++a) {
-      if (!r.fc.periodic(a)) continue;
-      const double x = body.state.position[a], L = r.fc.cells[a] * h;
-      if (x >= margin && x <= L - margin) continue;
-      const std::string what = fmt::format(
-          "body {}: its centre {:.6g} m along {} is within {:.4g} m (bounding radius + band + "
-          "buffer + 2 cells) of a periodic face of the box [0, {:.6g}] m: the coupled run on the "
-          "adaptive grid has no periodic images of the bodies yet (keep them clear of periodic "
-          "faces, or use refinement.levels = 1)",
-          b, x, "xyz"[a], margin, L);
-      if (running) throw SimulationError(what);
-      throw InputError(what);
-    }
-  }
-}
-
 Run buildRun(const ParameterSet& p, const RunOptions& options) {
   Run r;
   r.fc = fluidCaseFromParameters(p);
@@ -143,19 +120,26 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
       detail::couplingShapes(r.fc.voxelSize, r.band + r.buffer + 3));
   detail::checkCoupledGeometry(p, r.fc, *r.dem);
   try {
-    checkClearOfPeriodicFaces(r, false);
-  } catch (const InputError& e) {
-    throw InputError(detail::nameBodies(e.what(), *r.dem, false));
-  }
-  try {
     r.bodies = std::make_unique<CompositeBodies>(r.dem->system(), r.fc.density,
                                                  p.getReal("coupling.virtual_mass"));
   } catch (const InputError& e) {
     throw InputError(detail::nameBodies(e.what(), *r.dem, true));
   }
+  const double h = r.fc.voxelSize;
+  r.bodies->setBox({r.fc.cells[0] * h, r.fc.cells[1] * h, r.fc.cells[2] * h},
+                   {r.fc.periodic(0), r.fc.periodic(1), r.fc.periodic(2)});
   r.staticCriterion = adaptive::criterionFromParameters(p, r.fc, r.refineBodies);
   r.maxAcceleration = detail::reducedGravity(r.dem->system(), r.fc.density);
   r.fluid = fluidOnNewGrid(r, nullptr);
+  // Each body's forcing on the first grid, up front: a body too large for a periodic box is an
+  // input error naming it, not a failed first step.
+  const dem::DemSystem& dem = r.dem->system();
+  for (size_t b = 0; b < dem.bodies().size(); ++b) try {
+      bodyLeaves(r.fluid->grid().hierarchy(), coupling::immersedBody(dem, b),
+                 dem.shapes()[dem.bodies()[b].shape].boundingRadius, b);
+    } catch (const SimulationError& e) {
+      throw InputError(detail::nameBodies(e.what(), *r.dem, false));
+    }
   adaptive::setInitialField(*r.fluid, r.fc);
   return r;
 }
@@ -230,7 +214,6 @@ int stepChecked(Run& r, double dt, const std::string& lastGood) {
     r.fluid->step(dt);
     const int sub = r.bodies->advance(*r.fluid, dt);
     checkBodies(r, lastGood);
-    checkClearOfPeriodicFaces(r, true);
     return sub;
   } catch (const SimulationError& e) {
     throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "

@@ -4,8 +4,8 @@
 // a band around every body and following them (CompositeBodies; docs/ADAPTIVE.md "Coupled
 // runs"). The same case file as the uniform coupled run; what the adaptive coupling does not
 // have is refused by key: coupling.body_update = "implicit", coupling.lubrication, bodies
-// lighter than the fluid, --restart, and bodies within reach of a periodic face (no periodic
-// images on the composite grid yet; periodic sides are fine with the bodies clear of them). coupling.virtual_mass, the gap fade and
+// lighter than 0.01 of the fluid, --restart. Bodies cross periodic faces (their nearest image
+// is forced and refined). coupling.virtual_mass, the gap fade and
 // coupling.static_cells_inactive do not apply (logged). Outputs: series.csv, bodies.csv,
 // body_names.csv, fields_NNNNN.vdb with the solid fraction `solid` (no XDMF).
 #include "engine/Parameters.h"

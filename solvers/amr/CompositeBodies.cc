@@ -22,6 +22,17 @@ namespace {
 Vec3 toEigen(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
 Vec3d fromEigen(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
+/// x moved by whole box lengths along the periodic axes of h to the image nearest X.
+Vec3 nearestImage(const Vec3& x, const Vec3& X, const AmrHierarchy& h) {
+  Vec3 y = x;
+  for (int a = 0; a < 3; ++a) {
+    if (!h.periodic()[a]) continue;
+    const double L = h.cells(0)[a] * h.voxelSize(0);
+    y[a] -= L * std::round((x[a] - X[a]) / L);
+  }
+  return y;
+}
+
 /// What the distance bound of a body needs (see the header): its pose, shape and level set.
 struct BodyBound {
   coupling::ImmersedBody body;
@@ -54,9 +65,24 @@ BodyLeaves bodyLeaves(const AmrHierarchy& h, const coupling::ImmersedBody& body,
   const double extent = boundingRadius + bound.delta + reach0 + h0;
   std::array<int, 3> lo, hi;
   for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max(0, int(std::floor((X[a] - extent) / h0)));
-    hi[a] = std::min(h.cells(0)[a] - 1, int(std::floor((X[a] + extent) / h0)));
+    lo[a] = int(std::floor((X[a] - extent) / h0));
+    hi[a] = int(std::floor((X[a] + extent) / h0));
+    if (h.periodic()[a]) {
+      // The images must not meet: the box longer than the body's reach on both sides.
+      if (hi[a] - lo[a] + 1 > h.cells(0)[a])
+        throw SimulationError(fmt::format(
+            "body {}: its bounding sphere and the cells it forces ({:.4g} m across) do not fit "
+            "in the periodic box ({:.4g} m along {})",
+            b, 2 * extent, h.cells(0)[a] * h0, "xyz"[a]));
+      continue;
+    }
+    lo[a] = std::max(0, lo[a]);
+    hi[a] = std::min(h.cells(0)[a] - 1, hi[a]);
   }
+  auto wrap = [&h](int i, int a) {
+    const int n = h.cells(0)[a];
+    return h.periodic()[a] ? ((i % n) + n) % n : i;
+  };
   LevelSetSampler sampler(body.levelSet);
   const coupling::BodyDistance field{&sampler, body.dense, body.sphereRadius};
   BodyLeaves out;
@@ -64,11 +90,11 @@ BodyLeaves bodyLeaves(const AmrHierarchy& h, const coupling::ImmersedBody& body,
   for (int i = lo[0]; i <= hi[0]; ++i)
     for (int j = lo[1]; j <= hi[1]; ++j)
       for (int k = lo[2]; k <= hi[2]; ++k) {
-        const int64_t c = h.leafAtFinestCell({i, j, k});
+        const int64_t c = h.leafAtFinestCell({wrap(i, 0), wrap(j, 1), wrap(k, 2)});
         if (!seen.insert(c).second) continue;
         const AmrLeaf& leaf = h.leaf(size_t(c));
         const double s = h.voxelSize(leaf.level), reach = coupling::cellReach(s);
-        const Vec3 x = toEigen(h.centre(size_t(c)));
+        const Vec3 x = nearestImage(toEigen(h.centre(size_t(c))), X, h);  // the body's image
         if (bound.far(x) >= reach) continue;  // wholly outside the bounding sphere
         const Vec3 xb = body.pose.toBody(x);
         double lambda = 1, phi = 0;
@@ -130,7 +156,7 @@ CompositeBodies::Inside CompositeBodies::insideMomentum(const CompositeFluid& fl
   const BodyLeaves& bl = leaves_[b];
   for (size_t k = 0; k < bl.forced.size(); ++k) {
     const int64_t c = bl.forced[k].leaf;
-    const Vec3 r = toEigen(h.centre(size_t(c))) - X;
+    const Vec3 r = nearestImage(toEigen(h.centre(size_t(c))), X, h) - X;
     const Vec3 uc(u[0][c], u[1][c], u[2][c]);
     p += bl.lambda[k] * vol[c] * uc;
     l += bl.lambda[k] * vol[c] * r.cross(uc);
@@ -195,7 +221,8 @@ int CompositeBodies::advance(const CompositeFluid& fluid, double dt) {
   const AmrHierarchy& h = fluid.grid().hierarchy();
   std::vector<Vec3> sumF(n, Vec3::Zero()), sumT(n, Vec3::Zero());
   auto add = [&](size_t b, int64_t leaf, const Vec3d& rate) {
-    const Vec3 r = toEigen(h.centre(size_t(leaf))) - toEigen(forcingCentre_[b]);
+    const Vec3 X = toEigen(forcingCentre_[b]);
+    const Vec3 r = nearestImage(toEigen(h.centre(size_t(leaf))), X, h) - X;
     sumF[b] += toEigen(rate);
     sumT[b] += r.cross(toEigen(rate));
   };
@@ -255,19 +282,26 @@ void CompositeBodies::regridded(const CompositeFluid& old, const CompositeFluid&
 AmrHierarchy::Criterion CompositeBodies::bandCriterion(double finestVoxel, double band) const {
   struct State {
     std::vector<BodyBound> bodies;
+    std::array<double, 3> length{};
+    std::array<bool, 3> periodic{};
     tbb::enumerable_thread_specific<std::vector<std::unique_ptr<LevelSetSampler>>> samplers;
   };
   auto state = std::make_shared<State>();
+  state->length = length_;
+  state->periodic = periodic_;
   for (size_t b = 0; b < dem_.bodies().size(); ++b)
     state->bodies.emplace_back(coupling::immersedBody(dem_, b),
                                dem_.shapes()[dem_.bodies()[b].shape].boundingRadius);
   auto distance = [state](const std::array<double, 3>& p) {
     auto& samplers = state->samplers.local();
     if (samplers.empty()) samplers.resize(state->bodies.size());
-    const Vec3 x = toEigen(p);
     double d = 1e300;
     for (size_t b = 0; b < state->bodies.size(); ++b) {
       const BodyBound& bb = state->bodies[b];
+      Vec3 x = toEigen(p);  // the image nearest the body along periodic axes
+      for (int a = 0; a < 3; ++a)
+        if (state->periodic[a])
+          x[a] -= state->length[a] * std::round((x[a] - bb.body.pose.position_m[a]) / state->length[a]);
       const double far = bb.far(x);
       if (far >= d) continue;  // this body cannot come closer
       if (!samplers[b]) samplers[b] = std::make_unique<LevelSetSampler>(bb.body.levelSet);

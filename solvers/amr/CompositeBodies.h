@@ -4,7 +4,7 @@
 // fixed, prescribed or free, with the DEM's contacts (issue 8). MovingSphere is the one-sphere
 // form it generalises, and the same step (docs/ADAPTIVE.md, "Moving bodies"):
 //  1. indicator (applyForcing): for each body, the leaves holding a finest cell of its bounding
-//     box; a level-0 leaf gets lambda, the plane cut of the leaf by the tangent plane at its
+//     box (across periodic faces: the leaves of its nearest image); a level-0 leaf gets lambda, the plane cut of the leaf by the tangent plane at its
 //     centre with the curvature shift (the uniform indicator's rule, ImmersedBoundary.h), and
 //     the rigid-body target U + omega x r at its centre; a coarser leaf wholly inside gets
 //     lambda = 1. A coarser leaf the surface may pass through stops the step (SimulationError:
@@ -70,6 +70,12 @@ class CompositeBodies {
   /// there as the owners of their carried source.
   void regridded(const CompositeFluid& old, const CompositeFluid& fluid);
 
+  /// The box (m) and its periodic axes, for bandCriterion: along a periodic axis a body's band
+  /// reaches across the faces (its nearest image). Default: no periodic axis.
+  void setBox(const std::array<double, 3>& length, const std::array<bool, 3>& periodic) {
+    length_ = length;
+    periodic_ = periodic;
+  }
   /// The refinement criterion of a band of `band` m around every body at its current pose.
   AmrHierarchy::Criterion bandCriterion(double finestVoxel, double band) const;
   /// Poses at the last regrid: the reference of surfaceTravel().
@@ -105,6 +111,8 @@ class CompositeBodies {
   std::vector<Inside> inside_;            // at the end of the last step, about forcingCentre_
   std::unordered_map<int64_t, int> lastOwner_;  // leaf -> body of the last step's forcing
   std::vector<coupling::HydroLoad> loads_;
+  std::array<double, 3> length_{};
+  std::array<bool, 3> periodic_{};
   std::vector<Vec3> regridPosition_;
   std::vector<dem::Quat> regridOrientation_;
   bool started_ = false;

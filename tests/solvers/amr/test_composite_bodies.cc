@@ -169,24 +169,39 @@ TEST(CompositeBodies, RefusesABodyLighterThanTheFluid) {
   EXPECT_NO_THROW(CompositeBodies(e.dem, 1000));
 }
 
+struct CaseRun {
+  test::CsvTable bodies;  ///< bodies.csv
+  RunSummary summary;
+};
+
+/// `hfdib run` of assets/cases/coupled/<file> with the overrides (and no field snapshots, no
+/// progress lines) into build/validation/<tag>.
+CaseRun runCoupledCaseFile(const std::string& file, const std::vector<std::string>& overrides,
+                           const std::string& tag) {
+  ParameterSet p = makeParameterSet();
+  const std::string source = std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/" + file;
+  p.readFile(source);
+  for (const std::string& o : overrides) p.applyOverride(o);
+  p.applyOverride("output.fields_interval=0");
+  p.applyOverride("output.progress_every=100000");
+  RunOptions options;
+  options.caseSource = source;
+  options.outputDir = test::validationDir(tag);
+  setVerbosity("quiet");
+  CaseRun r;
+  r.summary = runCase(p, options);
+  r.bodies = test::readCsv(options.outputDir + "/bodies.csv");
+  return r;
+}
+
 /// The settling sphere case on 3 levels (band 4 + buffer 2 cells) with the step of the
 /// sphere-only run (SettlingSphereCase: min(tau / 4, 0.4 h / u_inf) = 0.0078125 s), to `end`.
 test::CsvTable settleByCaseFile(double end, const std::string& tag) {
-  ParameterSet p = makeParameterSet();
-  const std::string source =
-      std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/settling_sphere.toml";
-  p.readFile(source);
-  for (const std::string& o :
-       {std::string("refinement.levels=3"), std::string("time.dt_fixed=0.0078125"),
-        std::string("time.dt_max=0.01"), fmt::format("time.end={}", end),
-        std::string("output.fields_interval=0"), std::string("output.progress_every=100000")})
-    p.applyOverride(o);
-  RunOptions options;
-  options.caseSource = source;
-  options.outputDir = test::validationDir("amr_coupled_" + tag);
-  setVerbosity("quiet");
-  runCase(p, options);
-  return test::readCsv(options.outputDir + "/bodies.csv");
+  return runCoupledCaseFile("settling_sphere.toml",
+                            {"refinement.levels=3", "time.dt_fixed=0.0078125", "time.dt_max=0.01",
+                             fmt::format("time.end={}", end)},
+                            "amr_coupled_" + tag)
+      .bodies;
 }
 
 TEST(AdaptiveCoupled, SettlingSphereLandsAndRests) {
@@ -250,21 +265,12 @@ test::CsvTable bodyRows(const test::CsvTable& t, int id) {
 TEST(AdaptiveCoupled, LightSpheresRiseStably) {
   const double D = 0.015, lid = 0.16;
   for (const double rhoP : {480.0, 96.0}) {
-    ParameterSet p = makeParameterSet();
-    const std::string source =
-        std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/settling_sphere.toml";
-    p.readFile(source);
-    for (const std::string& o :
-         {std::string("refinement.levels=3"), fmt::format("material.nylon.density={}", rhoP),
-          std::string("body.sphere.position=[0.05,0.05,0.03]"), std::string("time.end=0.6"),
-          std::string("output.fields_interval=0"), std::string("output.progress_every=100000")})
-      p.applyOverride(o);
-    RunOptions options;
-    options.caseSource = source;
-    options.outputDir = test::validationDir(fmt::format("amr_coupled_rising_{:.0f}", rhoP));
-    setVerbosity("quiet");
-    runCase(p, options);
-    const test::CsvTable t = test::readCsv(options.outputDir + "/bodies.csv");
+    const test::CsvTable t =
+        runCoupledCaseFile("settling_sphere.toml",
+                           {"refinement.levels=3", fmt::format("material.nylon.density={}", rhoP),
+                            "body.sphere.position=[0.05,0.05,0.03]", "time.end=0.6"},
+                           fmt::format("amr_coupled_rising_{:.0f}", rhoP))
+            .bodies;
     const auto z = t.values("z"), vz = t.values("vz"), vx = t.values("vx");
     double uMax = 0, side = 0;
     for (size_t i = 0; i < z.size(); ++i) {
@@ -290,22 +296,40 @@ TEST(AdaptiveCoupled, LightSpheresRiseStably) {
   }
 }
 
+// A sphere settling down a periodic column (the E4 box with z periodic and no lid or floor)
+// crosses the periodic face at t = 1.2 s: its band, forcing and regrids follow its nearest image
+// through the face without a jump (then it falls into its own wake and speeds up).
+TEST(AdaptiveCoupled, SphereCrossesAPeriodicFace) {
+  const test::CsvTable t =
+      runCoupledCaseFile("settling_sphere.toml",
+                         {"refinement.levels=3", "boundary.z_min.type=periodic",
+                          "boundary.z_max.type=periodic", "wall.box.lo=[0,0,-10]",
+                          "wall.box.hi=[0.1,0.1,10]", "time.end=1.6", "time.dt_fixed=0.0078125",
+                          "time.dt_max=0.01"},
+                         "amr_coupled_periodic_column")
+          .bodies;
+  const auto time = t.values("time"), z = t.values("z"), vz = t.values("vz"), vx = t.values("vx");
+  double jump = 0, side = 0;
+  for (size_t i = 1; i < z.size(); ++i) {
+    if (time[i] > 0.6) jump = std::max(jump, std::abs(vz[i] - vz[i - 1]) / std::abs(vz[i]));
+    side = std::max(side, std::abs(vx[i]));
+  }
+  fmt::print("periodic column: z {:.4f} -> {:.4f} m, vz {:.5f} m/s at the end; largest change of "
+             "vz per step after 0.6 s {:.2e} of vz; largest |vx| {:.1e} m/s\n",
+             z.front(), z.back(), vz.back(), jump, side);
+  EXPECT_LT(z.back(), -0.03);  // through the face
+  // Terminal motion: the step's change of speed stays below 0.5 % across the face (measured
+  // 0.14 %, which is the slow acceleration into its own wake).
+  EXPECT_LT(jump, 0.005);
+  EXPECT_LT(side, 1e-9);
+}
+
 // Two spheres side by side (assets/cases/coupled/settling_pair_adaptive.toml: 100 mm apart in a
 // 200 mm wide box, mirror images about x = 100 mm) settle, land and rest: several bodies, each
 // with its own leaves, carried source and load, and each with its own floor contact.
 TEST(AdaptiveCoupled, SpherePairSettlesAsMirrorImages) {
-  ParameterSet p = makeParameterSet();
-  const std::string source =
-      std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/settling_pair_adaptive.toml";
-  p.readFile(source);
-  for (const char* o : {"output.fields_interval=0", "output.progress_every=100000"})
-    p.applyOverride(o);
-  RunOptions options;
-  options.caseSource = source;
-  options.outputDir = test::validationDir("amr_coupled_pair");
-  setVerbosity("quiet");
-  runCase(p, options);
-  const test::CsvTable all = test::readCsv(options.outputDir + "/bodies.csv");
+  const test::CsvTable all =
+      runCoupledCaseFile("settling_pair_adaptive.toml", {}, "amr_coupled_pair").bodies;
   const test::CsvTable a = bodyRows(all, 0), b = bodyRows(all, 1);
   ASSERT_EQ(a.rows.size(), b.rows.size());
   const auto xa = a.values("x"), xb = b.values("x"), za = a.values("z"), va = a.values("vz"),
@@ -347,18 +371,10 @@ TEST(AdaptiveCoupled, SpherePairSettlesAsMirrorImages) {
 // in code (FixedSphereCase: the same box, grid and forcing, validated at +0.43 % of the uniform
 // grid with 7.4x fewer cells, tests/solvers/amr/test_adaptive_sphere.cc).
 TEST(AdaptiveCoupled, FixedSphereFromTheCaseFile) {
-  ParameterSet p = makeParameterSet();
-  const std::string source =
-      std::string(HFDIB_SOURCE_DIR) + "/assets/cases/coupled/fixed_sphere_re20_adaptive.toml";
-  p.readFile(source);
-  for (const char* o : {"output.fields_interval=0", "output.progress_every=100000"})
-    p.applyOverride(o);
-  RunOptions options;
-  options.caseSource = source;
-  options.outputDir = test::validationDir("amr_coupled_fixed_sphere");
-  setVerbosity("quiet");
-  const RunSummary run = runCase(p, options);
-  const test::CsvTable t = test::readCsv(options.outputDir + "/bodies.csv");
+  const CaseRun centred =
+      runCoupledCaseFile("fixed_sphere_re20_adaptive.toml", {}, "amr_coupled_fixed_sphere");
+  const test::CsvTable& t = centred.bodies;
+  const RunSummary& run = centred.summary;
   const auto time = t.values("time"), fx = t.values("hydro_fx"), fy = t.values("hydro_fy");
   double sum = 0;
   int n = 0;
@@ -378,6 +394,22 @@ TEST(AdaptiveCoupled, FixedSphereFromTheCaseFile) {
   fmt::print("fixed sphere Re 20 from the case file: C_D {:.4f} on {} leaves; FixedSphereCase "
              "{:.4f} on {}: {:+.3f} %; lateral force {:.1e} N\n",
              cd, run.fluidCells, ref.dragCoefficient, ref.cells, 100 * diff, fy.back());
+  // The same sphere across two periodic faces (centre at y = z = 0.5 D, its band reaching
+  // through both): moved by 1.5 D, three of the coarsest cells, the grid is a translated copy
+  // and the flow the same, the sphere forced and refined through its nearest images.
+  const test::CsvTable ts =
+      runCoupledCaseFile("fixed_sphere_re20_adaptive.toml", {"body.ball.position=[2.5,0.5,0.5]"},
+                         "amr_coupled_fixed_sphere_shifted")
+          .bodies;
+  const auto ts_time = ts.values("time"), ts_fx = ts.values("hydro_fx");
+  double sumShifted = 0;
+  for (size_t i = 0; i < ts_time.size(); ++i)
+    if (ts_time[i] >= 0.8 * 15.0) sumShifted += ts_fx[i];
+  const double acrossFaces = sumShifted / sum - 1;
+  fmt::print("the same sphere across two periodic faces: C_D relative difference {:.2e}\n",
+             acrossFaces);
+  // Round-off on a renumbered grid: measured 4e-15.
+  EXPECT_LT(std::abs(acrossFaces), 1e-6);
   EXPECT_EQ(run.fluidCells, ref.cells);  // the same grid
   // The same discretisation; the case file starts from rest (FixedSphereCase from the uniform
   // stream) and takes the closed-form sphere's curvature at each leaf instead of 1/R: measured
