@@ -182,6 +182,13 @@ std::array<double, 3> AmrHierarchy::centre(size_t n) const {
   return {(lf.cell[0] + 0.5) * s, (lf.cell[1] + 0.5) * s, (lf.cell[2] + 0.5) * s};
 }
 
+std::array<double, 3> AmrHierarchy::nearestImage(const std::array<double, 3>& x,
+                                                 const std::array<double, 3>& ref) const {
+  const auto& n = levelCells_[0];
+  const std::array<double, 3> length{n[0] * finestVoxel_, n[1] * finestVoxel_, n[2] * finestVoxel_};
+  return nearestPeriodicImage(x, ref, length, periodic_);
+}
+
 AmrHierarchy::Criterion surfaceBandCriterion(
     std::function<double(const std::array<double, 3>&)> d, double finestVoxel, double band) {
   return [d = std::move(d), finestVoxel, band](int level, const Coord3& c) {

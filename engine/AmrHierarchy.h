@@ -18,6 +18,7 @@
 // refined: kRefined). The lookups are for set-up only: the operators built on the hierarchy
 // keep flat arrays.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -79,6 +80,10 @@ class AmrHierarchy {
   std::array<double, 3> centre(size_t n) const;
   /// Whether c lies in the box along walled axes; wraps periodic axes in place.
   bool wrapIntoBox(int level, Coord3& c) const;
+  /// The point x moved by whole box lengths along the periodic axes to the image nearest ref
+  /// (m; nearestPeriodicImage with this box).
+  std::array<double, 3> nearestImage(const std::array<double, 3>& x,
+                                     const std::array<double, 3>& ref) const;
 
  private:
   AmrHierarchy() = default;
@@ -93,6 +98,16 @@ class AmrHierarchy {
   std::unique_ptr<LevelGrids> grids_;
   std::vector<std::vector<Coord3>> refined_;  // per level, the refined cells (sorted)
 };
+
+/// x moved by whole multiples of length[a] along the periodic axes to the image nearest ref.
+inline std::array<double, 3> nearestPeriodicImage(std::array<double, 3> x,
+                                                  const std::array<double, 3>& ref,
+                                                  const std::array<double, 3>& length,
+                                                  const std::array<bool, 3>& periodic) {
+  for (int a = 0; a < 3; ++a)
+    if (periodic[a]) x[a] -= length[a] * std::round((x[a] - ref[a]) / length[a]);
+  return x;
+}
 
 /// Combines the values v (one per leaf of `h`) over cell c of level l of another hierarchy of the
 /// same box: the leaf's value when c is a leaf of h, combine(the 8 children's results) when h

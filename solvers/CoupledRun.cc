@@ -213,6 +213,31 @@ double reducedGravity(const dem::DemSystem& dem, double rhoF) {
   return a;
 }
 
+/// Free bodies stay finite and inside the fluid box along its walled axes.
+void checkBodyStates(const dem::DemCase& dc, const FluidCase& fc, long step, double t,
+                     const std::string& lastGood) {
+  const auto& bodies = dc.system().bodies();
+  const double h = fc.voxelSize;
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    if (!bodies[i].movesFreely()) continue;
+    const dem::BodyState& s = bodies[i].state;
+    const std::string& name = dc.bodies()[i].name;
+    if (!s.position.allFinite() || !s.velocity.allFinite() || !s.angularMomentum.allFinite())
+      throw SimulationError(fmt::format("step {} (t = {:.6g} s): the state of {} became NaN/Inf; "
+                                        "stopping. Last good snapshot: {}. Lower the time step.",
+                                        step, t, name, lastGood));
+    for (int a = 0; a < 3; ++a) {
+      const double length = fc.cells[a] * h;
+      if (fc.periodic(a) || (s.position[a] >= 0 && s.position[a] <= length)) continue;
+      throw SimulationError(fmt::format(
+          "step {} (t = {:.6g} s): {} left the fluid box along {} (centre at {:.4g} m, box [0, "
+          "{:.4g}] m); stopping. Last good snapshot: {}. Keep the bodies in with DEM walls "
+          "([wall.NAME], e.g. kind = \"box\" over the domain)",
+          step, t, name, "xyz"[a], s.position[a], length, lastGood));
+    }
+  }
+}
+
 }  // namespace detail
 
 namespace {
@@ -367,31 +392,6 @@ std::vector<double> solidFraction(const coupling::ImmersedBoundary& ib, const Bl
   return solid;
 }
 
-/// Free bodies stay finite and inside the fluid box along its walled axes.
-void checkBodyStates(const CoupledRun& r, const std::string& lastGood) {
-  const auto& bodies = r.dem->system().bodies();
-  const double h = r.fc.voxelSize, t = r.fluid->time();
-  const long step = r.fluid->stepCount();
-  for (size_t i = 0; i < bodies.size(); ++i) {
-    if (!bodies[i].movesFreely()) continue;
-    const dem::BodyState& s = bodies[i].state;
-    const std::string& name = r.dem->bodies()[i].name;
-    if (!s.position.allFinite() || !s.velocity.allFinite() || !s.angularMomentum.allFinite())
-      throw SimulationError(fmt::format("step {} (t = {:.6g} s): the state of {} became NaN/Inf; "
-                                        "stopping. Last good snapshot: {}. Lower the time step.",
-                                        step, t, name, lastGood));
-    for (int a = 0; a < 3; ++a) {
-      const double length = r.fc.cells[a] * h;
-      if (r.fc.periodic(a) || (s.position[a] >= 0 && s.position[a] <= length)) continue;
-      throw SimulationError(fmt::format(
-          "step {} (t = {:.6g} s): {} left the fluid box along {} (centre at {:.4g} m, box [0, "
-          "{:.4g}] m); stopping. Last good snapshot: {}. Keep the bodies in with DEM walls "
-          "([wall.NAME], e.g. kind = \"box\" over the domain)",
-          step, t, name, "xyz"[a], s.position[a], length, lastGood));
-    }
-  }
-}
-
 /// One coupled step; failures name the step, the body or field and the last snapshot.
 int stepChecked(CoupledRun& r, double dt, const std::string& lastGood) {
   FluidSolver& fluid = *r.fluid;
@@ -410,7 +410,7 @@ int stepChecked(CoupledRun& r, double dt, const std::string& lastGood) {
         "step {} (t = {:.6g} s): field '{}' became NaN/Inf; stopping. Last good snapshot: {}. "
         "Reduce time.cfl, coupling.max_body_cells or time.dt_fixed.",
         fluid.stepCount(), fluid.time(), badField, lastGood));
-  checkBodyStates(r, lastGood);
+  detail::checkBodyStates(*r.dem, r.fc, fluid.stepCount(), fluid.time(), lastGood);
   return subSteps;
 }
 

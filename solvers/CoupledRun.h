@@ -72,6 +72,10 @@ std::string nameBodies(const std::string& message, const dem::DemCase& dc, bool 
 double travelLimitedStep(double v, double a, double reach);
 /// The largest buoyancy-reduced gravity |1 - rho_f / rho_p| |g| of a free body, m/s^2.
 double reducedGravity(const dem::DemSystem& dem, double rhoF);
+/// SimulationError (naming the step, time, body and last snapshot) when a free body's state is
+/// not finite or its centre left the fluid box along a walled axis.
+void checkBodyStates(const dem::DemCase& dc, const FluidCase& fc, long step, double t,
+                     const std::string& lastGood);
 }  // namespace detail
 
 /// Runs a coupled case. Throws InputError (bad case: also a body lighter than the fluid, a fixed

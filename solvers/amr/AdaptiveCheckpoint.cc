@@ -7,6 +7,7 @@
 #include <set>
 #include <vector>
 
+#include "engine/BinaryIo.h"
 #include "engine/Errors.h"
 #include "engine/Output.h"
 
@@ -16,34 +17,30 @@ namespace {
 
 constexpr char kMagic[8] = {'H', 'F', 'D', 'I', 'B', 'A', 'M', '2'};
 
-template <typename T>
-void put(std::ostream& out, const T& v) {
-  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-template <typename T>
-void get(std::istream& in, T& v) {
-  in.read(reinterpret_cast<char*>(&v), sizeof(T));
-}
+using binary::readPod;
+using binary::writePod;
+
+/// The size, then the values.
 void putArray(std::ostream& out, const std::vector<double>& v) {
-  put(out, uint64_t(v.size()));
-  out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(double)));
+  writePod(out, uint64_t(v.size()));
+  binary::writeArray(out, v);
 }
 void getArray(std::istream& in, std::vector<double>& v, const std::string& source) {
   uint64_t n = 0;
-  get(in, n);
+  readPod(in, n);
   if (!in || n != v.size())
     throw InputError(fmt::format("checkpoint '{}': an array of {} values where the grid has {}",
                                  source, n, v.size()));
-  in.read(reinterpret_cast<char*>(v.data()), std::streamsize(n * sizeof(double)));
+  binary::readArray(in, v);
 }
 
 }  // namespace
 
 void CompositeFluid::saveState(std::ostream& out) const {
-  put(out, time_);
-  put(out, dtPrev_);
-  put(out, int64_t(steps_));
-  put(out, uint8_t(haveHistory_));
+  writePod(out, time_);
+  writePod(out, dtPrev_);
+  writePod(out, int64_t(steps_));
+  writePod(out, uint8_t(haveHistory_));
   for (int a = 0; a < 3; ++a) putArray(out, u_[a]);
   for (int a = 0; a < 3; ++a) putArray(out, nPrev_[a]);
   putArray(out, uf_);
@@ -54,21 +51,21 @@ void CompositeFluid::saveState(std::ostream& out) const {
   std::vector<double> guess = phiPrev_;
   guess.resize(u_[0].size(), 0.0);  // none yet: zeros, as the solve would start
   putArray(out, guess);
-  put(out, uint8_t(phiPrev_.empty() ? 0 : 1));
-  put(out, uint64_t(carriedLeaves_.size()));
+  writePod(out, uint8_t(phiPrev_.empty() ? 0 : 1));
+  writePod(out, uint64_t(carriedLeaves_.size()));
   for (const int64_t c : carriedLeaves_) {
-    put(out, c);
-    for (int a = 0; a < 3; ++a) put(out, carry_[a][c]);
+    writePod(out, c);
+    for (int a = 0; a < 3; ++a) writePod(out, carry_[a][c]);
   }
 }
 
 void CompositeFluid::loadState(std::istream& in, const std::string& source) {
   int64_t steps = 0;
   uint8_t history = 0;
-  get(in, time_);
-  get(in, dtPrev_);
-  get(in, steps);
-  get(in, history);
+  readPod(in, time_);
+  readPod(in, dtPrev_);
+  readPod(in, steps);
+  readPod(in, history);
   steps_ = int(steps);
   haveHistory_ = history != 0;
   for (int a = 0; a < 3; ++a) getArray(in, u_[a], source);
@@ -82,18 +79,18 @@ void CompositeFluid::loadState(std::istream& in, const std::string& source) {
   phiPrev_.assign(u_[0].size(), 0.0);
   getArray(in, phiPrev_, source);
   uint8_t haveGuess = 0;
-  get(in, haveGuess);
+  readPod(in, haveGuess);
   if (!haveGuess) phiPrev_.clear();
   uint64_t carried = 0;
-  get(in, carried);
+  readPod(in, carried);
   for (int a = 0; a < 3; ++a) std::fill(carry_[a].begin(), carry_[a].end(), 0.0);
   carriedLeaves_.clear();
   for (uint64_t n = 0; n < carried && in; ++n) {
     int64_t c = 0;
-    get(in, c);
+    readPod(in, c);
     if (c < 0 || size_t(c) >= u_[0].size())
       throw InputError(fmt::format("checkpoint '{}': a carried leaf {} outside the grid", source, c));
-    for (int a = 0; a < 3; ++a) get(in, carry_[a][c]);
+    for (int a = 0; a < 3; ++a) readPod(in, carry_[a][c]);
     carriedLeaves_.push_back(c);
   }
   if (!in) throw InputError(fmt::format("checkpoint '{}' is truncated", source));
@@ -107,19 +104,19 @@ void writeAdaptiveCheckpoint(const std::string& path, const CompositeFluid& flui
     if (!out) throw IoError(fmt::format("cannot write checkpoint '{}'", tmp));
     const AmrHierarchy& h = fluid.grid().hierarchy();
     out.write(kMagic, sizeof(kMagic));
-    for (int a = 0; a < 3; ++a) put(out, int32_t(h.cells(0)[a]));
-    for (int a = 0; a < 3; ++a) put(out, uint8_t(h.periodic()[a]));
-    put(out, h.voxelSize(0));
-    put(out, int32_t(h.levelCount()));
-    put(out, uint64_t(h.leafCount()));
+    for (int a = 0; a < 3; ++a) writePod(out, int32_t(h.cells(0)[a]));
+    for (int a = 0; a < 3; ++a) writePod(out, uint8_t(h.periodic()[a]));
+    writePod(out, h.voxelSize(0));
+    writePod(out, int32_t(h.levelCount()));
+    writePod(out, uint64_t(h.leafCount()));
     for (size_t n = 0; n < h.leafCount(); ++n) {
       const AmrLeaf& l = h.leaf(n);
-      put(out, int32_t(l.level));
-      for (int a = 0; a < 3; ++a) put(out, int32_t(l.cell[a]));
+      writePod(out, int32_t(l.level));
+      for (int a = 0; a < 3; ++a) writePod(out, int32_t(l.cell[a]));
     }
     fluid.saveState(out);
-    put(out, int32_t(snapshot));
-    put(out, nextSnapshot);
+    writePod(out, int32_t(snapshot));
+    writePod(out, nextSnapshot);
     if (!out) throw IoError(fmt::format("error while writing checkpoint '{}'", tmp));
   }
   commitFile(tmp, path);
@@ -142,11 +139,11 @@ std::unique_ptr<CompositeFluid> readAdaptiveCheckpoint(
   uint8_t per[3];
   double voxel = 0;
   uint64_t leaves = 0;
-  for (auto& c : cells) get(in, c);
-  for (auto& p : per) get(in, p);
-  get(in, voxel);
-  get(in, lv);
-  get(in, leaves);
+  for (auto& c : cells) readPod(in, c);
+  for (auto& p : per) readPod(in, p);
+  readPod(in, voxel);
+  readPod(in, lv);
+  readPod(in, leaves);
   if (!in) throw InputError(fmt::format("checkpoint '{}' is truncated", path));
   bool same = lv == levels && std::abs(voxel - finestVoxel) <= 1e-12 * finestVoxel;
   for (int a = 0; a < 3; ++a) same = same && cells[a] == finestCells[a] && (per[a] != 0) == periodic[a];
@@ -165,8 +162,8 @@ std::unique_ptr<CompositeFluid> readAdaptiveCheckpoint(
   std::vector<std::set<Coord3>> refined(static_cast<size_t>(levels));
   for (AmrLeaf& l : saved) {
     int32_t level = 0, c[3];
-    get(in, level);
-    for (auto& v : c) get(in, v);
+    readPod(in, level);
+    for (auto& v : c) readPod(in, v);
     if (!in || level < 0 || level >= levels)
       throw InputError(fmt::format("checkpoint '{}' is truncated or corrupt (its leaves)", path));
     l.level = level;
@@ -187,8 +184,8 @@ std::unique_ptr<CompositeFluid> readAdaptiveCheckpoint(
                                                 settings);
   fluid->loadState(in, path);
   int32_t snap = 0;
-  get(in, snap);
-  get(in, nextSnapshot);
+  readPod(in, snap);
+  readPod(in, nextSnapshot);
   if (!in) throw InputError(fmt::format("checkpoint '{}' is truncated", path));
   snapshot = snap;
   return fluid;

@@ -103,14 +103,6 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
   r.regridEvery = p.getInt("refinement.regrid_every");
   r.maxBodyCells = p.getReal("coupling.max_body_cells");
   r.relaxationFraction = p.getReal("coupling.relaxation_fraction");
-  // As CompositeBodies::maxStepOverRelaxation().
-  const double maxStep = p.getReal("coupling.virtual_mass") > 0 ? 1.0 : 2.0;
-  if (r.relaxationFraction > maxStep)
-    throw InputError(fmt::format(
-        "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "
-        "times of the explicit coupling with coupling.virtual_mass = {}",
-        at(p, "coupling.relaxation_fraction"), r.relaxationFraction, maxStep,
-        p.getReal("coupling.virtual_mass")));
   // The level sets reach past the refined band: band + buffer + 3 cells, so that the distance
   // bound (half width less one level-set voxel, h / 2) exceeds band + buffer + sqrt(3) h, the
   // threshold of the level-1 cells: the band comes from the distance rather than from the
@@ -125,6 +117,12 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
   } catch (const InputError& e) {
     throw InputError(detail::nameBodies(e.what(), *r.dem, true));
   }
+  if (r.relaxationFraction > r.bodies->maxStepOverRelaxation())
+    throw InputError(fmt::format(
+        "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "
+        "times of the explicit coupling with coupling.virtual_mass = {}",
+        at(p, "coupling.relaxation_fraction"), r.relaxationFraction,
+        r.bodies->maxStepOverRelaxation(), p.getReal("coupling.virtual_mass")));
   const double h = r.fc.voxelSize;
   r.bodies->setBox({r.fc.cells[0] * h, r.fc.cells[1] * h, r.fc.cells[2] * h},
                    {r.fc.periodic(0), r.fc.periodic(1), r.fc.periodic(2)});
@@ -134,12 +132,14 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
   // Each body's forcing on the first grid, up front: a body too large for a periodic box is an
   // input error naming it, not a failed first step.
   const dem::DemSystem& dem = r.dem->system();
-  for (size_t b = 0; b < dem.bodies().size(); ++b) try {
+  for (size_t b = 0; b < dem.bodies().size(); ++b) {
+    try {
       bodyLeaves(r.fluid->grid().hierarchy(), coupling::immersedBody(dem, b),
                  dem.shapes()[dem.bodies()[b].shape].boundingRadius, b);
     } catch (const SimulationError& e) {
       throw InputError(detail::nameBodies(e.what(), *r.dem, false));
     }
+  }
   adaptive::setInitialField(*r.fluid, r.fc);
   return r;
 }
@@ -159,8 +159,8 @@ double stepOf(const Run& r, const Vec3d& m) {
           r.tc.dtFixed, r.bodies->maxStepOverRelaxation(), tau));
     return dt;
   }
-  const double travel = detail::travelLimitedStep(r.bodies->maxBodySpeed(), r.maxAcceleration,
-                                                  r.maxBodyCells * r.fc.voxelSize);
+  const double travel = detail::travelLimitedStep(coupling::maxBodySpeed(r.dem->system()),
+                                                  r.maxAcceleration, r.maxBodyCells * r.fc.voxelSize);
   return stepBeforeEnd(std::min({dt, travel, r.relaxationFraction * tau}), left);
 }
 
@@ -183,44 +183,22 @@ bool regridDue(const Run& r) {
   return r.vorticity > 0 && r.fluid->steps() > 0 && r.fluid->steps() % r.regridEvery == 0;
 }
 
-/// Free bodies stay finite and inside the fluid box.
-void checkBodies(const Run& r, const std::string& lastGood) {
-  const auto& bodies = r.dem->system().bodies();
-  for (size_t i = 0; i < bodies.size(); ++i) {
-    if (!bodies[i].movesFreely()) continue;
-    const dem::BodyState& s = bodies[i].state;
-    const std::string& name = r.dem->bodies()[i].name;
-    const bool finite = s.position.allFinite() && s.velocity.allFinite();
-    for (int a = 0; a < 3 && finite; ++a) {
-      const double length = r.fc.cells[a] * r.fc.voxelSize;
-      if (r.fc.periodic(a) || (s.position[a] >= 0 && s.position[a] <= length)) continue;
-      throw SimulationError(fmt::format(
-          "step {} (t = {:.6g} s): {} left the fluid box along {} (centre at {:.4g} m, box [0, "
-          "{:.4g}] m); stopping. Last good snapshot: {}. Keep the bodies in with DEM walls "
-          "([wall.NAME], e.g. kind = \"box\" over the domain)",
-          r.fluid->steps(), r.fluid->time(), name, "xyz"[a], s.position[a], length, lastGood));
-    }
-    if (!finite)
-      throw SimulationError(fmt::format("step {} (t = {:.6g} s): the state of {} became NaN/Inf; "
-                                        "stopping. Last good snapshot: {}. Lower the time step.",
-                                        r.fluid->steps(), r.fluid->time(), name, lastGood));
-  }
-}
-
 /// One coupled step; failures name the body and the last snapshot.
 int stepChecked(Run& r, double dt, const std::string& lastGood) {
+  int sub = 0;
   try {
     r.bodies->applyForcing(*r.fluid);
     r.fluid->step(dt);
-    const int sub = r.bodies->advance(*r.fluid, dt);
-    checkBodies(r, lastGood);
-    return sub;
+    sub = r.bodies->advance(*r.fluid, dt);
   } catch (const SimulationError& e) {
     throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "
                                       "Reduce time.cfl, coupling.max_body_cells or time.dt_fixed.",
                                       detail::nameBodies(e.what(), *r.dem, false),
                                       r.fluid->time(), lastGood));
   }
+  // Its own message names the step, the body and the last snapshot.
+  detail::checkBodyStates(*r.dem, r.fc, r.fluid->steps(), r.fluid->time(), lastGood);
+  return sub;
 }
 
 void logSetup(const ParameterSet& p, const Run& r) {
@@ -283,7 +261,7 @@ RunSummary loop(Run& r, const RunOptions& options) {
                      adaptive::kineticEnergy(fluid, r.fc.density), div,
                      double(fluid.lastPressureIterations()),
                      double(fluid.lastMomentumIterations()), double(fluid.grid().cellCount()),
-                     r.bodies->maxBodySpeed() * dt / h, double(sub)});
+                     coupling::maxBodySpeed(r.dem->system()) * dt / h, double(sub)});
       bodies.append(fluid.time(), dem, r.bodies->loads());
     }
     if (fluid.steps() % r.oc.progressEvery == 0)

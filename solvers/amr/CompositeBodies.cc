@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <unordered_set>
 
 #include "engine/Errors.h"
@@ -24,13 +23,7 @@ Vec3d fromEigen(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 /// x moved by whole box lengths along the periodic axes of h to the image nearest X.
 Vec3 nearestImage(const Vec3& x, const Vec3& X, const AmrHierarchy& h) {
-  Vec3 y = x;
-  for (int a = 0; a < 3; ++a) {
-    if (!h.periodic()[a]) continue;
-    const double L = h.cells(0)[a] * h.voxelSize(0);
-    y[a] -= L * std::round((x[a] - X[a]) / L);
-  }
-  return y;
+  return toEigen(h.nearestImage({x[0], x[1], x[2]}, {X[0], X[1], X[2]}));
 }
 
 /// What the distance bound of a body needs (see the header): its pose, shape and level set.
@@ -298,10 +291,9 @@ AmrHierarchy::Criterion CompositeBodies::bandCriterion(double finestVoxel, doubl
     double d = 1e300;
     for (size_t b = 0; b < state->bodies.size(); ++b) {
       const BodyBound& bb = state->bodies[b];
-      Vec3 x = toEigen(p);  // the image nearest the body along periodic axes
-      for (int a = 0; a < 3; ++a)
-        if (state->periodic[a])
-          x[a] -= state->length[a] * std::round((x[a] - bb.body.pose.position_m[a]) / state->length[a]);
+      const Vec3& X = bb.body.pose.position_m;  // the image of p nearest the body
+      const Vec3 x = toEigen(
+          nearestPeriodicImage(p, {X[0], X[1], X[2]}, state->length, state->periodic));
       const double far = bb.far(x);
       if (far >= d) continue;  // this body cannot come closer
       if (!samplers[b]) samplers[b] = std::make_unique<LevelSetSampler>(bb.body.levelSet);
@@ -344,22 +336,10 @@ std::vector<double> CompositeBodies::solidFraction(size_t leafCount) const {
 
 double CompositeBodies::minRelaxationTime(double viscosity) const {
   double tau = 1e300;
-  if (!(viscosity > 0)) return tau;
-  for (const dem::RigidBody& b : dem_.bodies()) {
-    if (!b.movesFreely()) continue;
-    const double volume = dem_.shapes()[b.shape].volume;
-    const double r = std::cbrt(3 * volume / (4 * std::numbers::pi));
-    tau = std::min(tau, b.mass / (rhoF_ * volume) * r * r / (15 * viscosity));
-  }
+  for (size_t b = 0; b < dem_.bodies().size(); ++b)
+    if (dem_.bodies()[b].movesFreely())
+      tau = std::min(tau, coupling::rotationalRelaxationTime(dem_, b, rhoF_, viscosity));
   return tau;
-}
-
-double CompositeBodies::maxBodySpeed() const {
-  double v = 0;
-  for (const dem::RigidBody& b : dem_.bodies())
-    v = std::max(v, b.state.velocity.norm() +
-                        b.angularVelocity().norm() * dem_.shapes()[b.shape].boundingRadius);
-  return v;
 }
 
 }  // namespace hfdib

@@ -89,8 +89,6 @@ class CompositeBodies {
   std::vector<double> solidFraction(size_t leafCount) const;
   /// Shortest rotational relaxation time (rho_p / rho_f) r^2 / (15 nu) of a free body, s.
   double minRelaxationTime(double viscosity) const;
-  /// Largest body speed plus spin times bounding radius, m/s.
-  double maxBodySpeed() const;
   /// The measured limits (see the file comment): the lightest free body, rho_p / rho_f (with
   /// C = 0 the ratio must exceed it), and the longest step in rotational relaxation times.
   double minDensityRatio() const { return vm_.coefficient() > 0 ? 0.01 : 1.0; }

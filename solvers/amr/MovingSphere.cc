@@ -55,13 +55,8 @@ void insideMomentumAcrossRegrid(const AmrHierarchy& from, const CompositeFluid& 
   for (size_t k = 0; k < forced.size(); ++k) {
     const AmrLeaf& lf = from.leaf(size_t(forced[k].leaf));
     const double s = from.voxelSize(lf.level), vol = s * s * s;
-    const auto x = from.centre(size_t(forced[k].leaf));
-    Vec3d r{x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};
-    for (int a = 0; a < 3; ++a)  // the nearest image along periodic axes
-      if (from.periodic()[a]) {
-        const double L = from.cells(0)[a] * from.voxelSize(0);
-        r[a] -= L * std::round(r[a] / L);
-      }
+    const auto x = from.nearestImage(from.centre(size_t(forced[k].leaf)), centre);
+    const Vec3d r{x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};
     Vec3d uc;
     for (int a = 0; a < 3; ++a) uc[a] = combineOverCell(to, u[a], lf.level, lf.cell, mean);
     const Vec3d rxu = cross(r, uc);

@@ -120,14 +120,27 @@ void CoupledSystem::linkBodies() {
   ib_.setLinks(std::move(links));
 }
 
-double CoupledSystem::relaxationTime(size_t i) const {
-  const double nu = fluid_.fluidCase().viscosity;
-  if (nu <= 0) return 1e300;
-  const dem::RigidBody& b = dem_.bodies()[i];
-  const double volume = dem_.shapes()[b.shape].volume;
-  const double ratio = b.mass / (density_ * volume);
+double rotationalRelaxationTime(const dem::DemSystem& dem, size_t i, double fluidDensity,
+                                double viscosity) {
+  if (viscosity <= 0) return 1e300;
+  const dem::RigidBody& b = dem.bodies()[i];
+  const double volume = dem.shapes()[b.shape].volume;
+  const double ratio = b.mass / (fluidDensity * volume);
   const double r = std::cbrt(3 * volume / (4 * std::numbers::pi));
-  return ratio * r * r / (15 * nu);  // rotational relaxation time of a sphere
+  return ratio * r * r / (15 * viscosity);  // rotational relaxation time of a sphere
+}
+
+double maxBodySpeed(const dem::DemSystem& dem) {
+  double vmax = 0;
+  for (const dem::RigidBody& b : dem.bodies()) {
+    const double r = dem.shapes()[b.shape].boundingRadius;
+    vmax = std::max(vmax, b.state.velocity.norm() + b.angularVelocity().norm() * r);
+  }
+  return vmax;
+}
+
+double CoupledSystem::relaxationTime(size_t i) const {
+  return rotationalRelaxationTime(dem_, i, density_, fluid_.fluidCase().viscosity);
 }
 
 double CoupledSystem::minRelaxationTime() const {
@@ -202,12 +215,7 @@ int CoupledSystem::step(double dt) {
 }
 
 double CoupledSystem::bodyCourant(double dt) const {
-  double vmax = 0;
-  for (const dem::RigidBody& b : dem_.bodies()) {
-    const double r = dem_.shapes()[b.shape].boundingRadius;
-    vmax = std::max(vmax, b.state.velocity.norm() + b.angularVelocity().norm() * r);
-  }
-  return vmax * dt / fluid_.topology().voxelSize();
+  return maxBodySpeed(dem_) * dt / fluid_.topology().voxelSize();
 }
 
 }  // namespace hfdib::coupling

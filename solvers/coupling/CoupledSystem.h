@@ -53,6 +53,13 @@ enum class BodyUpdate {
 
 /// DEM body i as the immersed boundary sees it: its shape's level set, pose and velocities.
 ImmersedBody immersedBody(const dem::DemSystem& dem, size_t i);
+/// The rotational relaxation time (rho_p / rho_f) r^2 / (15 nu) of DEM body i (r: its
+/// volume-equivalent radius), s; 1e300 where the fluid has no viscosity. The explicit couplings'
+/// step limits are in units of it.
+double rotationalRelaxationTime(const dem::DemSystem& dem, size_t i, double fluidDensity,
+                                double viscosity);
+/// The largest body speed plus spin times bounding radius over the DEM's bodies, m/s.
+double maxBodySpeed(const dem::DemSystem& dem);
 
 class CoupledSystem {
  public:

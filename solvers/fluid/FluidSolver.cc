@@ -7,6 +7,7 @@
 #include <istream>
 #include <ostream>
 
+#include "engine/BinaryIo.h"
 #include "engine/Errors.h"
 #include "engine/Log.h"
 #include "solvers/fluid/ParallelOps.h"
@@ -341,20 +342,10 @@ namespace {
 
 constexpr char kCheckpointMagic[8] = {'H', 'F', 'D', 'I', 'B', 'C', 'K', '2'};
 
-template <typename T>
-void writePod(std::ostream& out, const T& v) {
-  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-template <typename T>
-void readPod(std::istream& in, T& v) {
-  in.read(reinterpret_cast<char*>(&v), sizeof(T));
-}
-void writeArray(std::ostream& out, const std::vector<double>& v) {
-  out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(double)));
-}
-void readArray(std::istream& in, std::vector<double>& v) {
-  in.read(reinterpret_cast<char*>(v.data()), std::streamsize(v.size() * sizeof(double)));
-}
+using binary::readArray;
+using binary::readPod;
+using binary::writeArray;
+using binary::writePod;
 
 }  // namespace
 

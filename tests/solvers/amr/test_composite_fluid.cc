@@ -114,6 +114,36 @@ Errors taylorGreen(int n, int levels) {
   return e;
 }
 
+/// A fully periodic box (nu = 0.05): the settings and the grid's boundary types.
+CompositeFluidSettings periodicSettings() {
+  CompositeFluidSettings s;
+  for (auto& f : s.faces) f.type = BoundaryType::Periodic;
+  s.viscosity = 0.05;
+  return s;
+}
+std::array<BoundaryType, 6> periodicTypes() {
+  std::array<BoundaryType, 6> t;
+  t.fill(BoundaryType::Periodic);
+  return t;
+}
+
+/// The Taylor-Green field on a shear flow U0 = 0.5 on the quasi-2D periodic box of 32 cells with
+/// a fine slab 0.25 L <= x < 0.5 L on 3 levels, projected.
+std::unique_ptr<CompositeFluid> shearedTaylorGreen() {
+  const int n = 32;
+  const double L = 2 * kPi, h = L / n;
+  auto hier = AmrHierarchy::build({n, n, 4}, {true, true, true}, h, 3, slab(h, 0.25 * L, 0.5 * L));
+  auto fluid = std::make_unique<CompositeFluid>(
+      std::make_shared<CompositeGrid>(hier, periodicTypes()), periodicSettings());
+  for (size_t c = 0; c < hier->leafCount(); ++c) {
+    const auto x = hier->centre(c);
+    fluid->velocity()[0][c] = 0.5 + std::sin(x[0]) * std::cos(x[1]);
+    fluid->velocity()[1][c] = -std::cos(x[0]) * std::sin(x[1]);
+  }
+  fluid->projectInitial();
+  return fluid;
+}
+
 /// The slab 0.25 <= x < 0.75 fine, the rest coarse: two interfaces across the flow.
 Errors poiseuilleSlab(int n, int levels) {
   return poiseuille(n, levels, slab(1.0 / n, 0.25, 0.75));
@@ -290,24 +320,11 @@ TEST(CompositeFluid, RegridOntoItselfChangesNothing) {
   // (Interpolating every face and restarting the history changed a settling sphere's terminal
   // speed by 3.3 % when regridded onto its own grid every 7 steps.) Tolerance: the solvers'
   // 1e-9 relative residuals, over a field of size 1.
-  const int n = 32;
-  const double L = 2 * kPi, h = L / n;
-  auto hier = AmrHierarchy::build({n, n, 4}, {true, true, true}, h, 3, slab(h, 0.25 * L, 0.5 * L));
-  const std::array<BoundaryType, 6> periodic{BoundaryType::Periodic, BoundaryType::Periodic,
-                                             BoundaryType::Periodic, BoundaryType::Periodic,
-                                             BoundaryType::Periodic, BoundaryType::Periodic};
-  CompositeFluidSettings s;
-  for (auto& f : s.faces) f.type = BoundaryType::Periodic;
-  s.viscosity = 0.05;
-  CompositeFluid a(std::make_shared<CompositeGrid>(hier, periodic), s);
-  for (size_t c = 0; c < hier->leafCount(); ++c) {
-    const auto x = hier->centre(c);
-    a.velocity()[0][c] = 0.5 + std::sin(x[0]) * std::cos(x[1]);
-    a.velocity()[1][c] = -std::cos(x[0]) * std::sin(x[1]);
-  }
-  a.projectInitial();
+  auto fluid = shearedTaylorGreen();
+  CompositeFluid& a = *fluid;
   for (int k = 0; k < 3; ++k) a.step(0.05);
-  CompositeFluid b(std::make_shared<CompositeGrid>(hier, periodic), s);
+  CompositeFluid b(std::make_shared<CompositeGrid>(a.grid().hierarchyPtr(), periodicTypes()),
+                   periodicSettings());
   b.regridFrom(a);
   for (int k = 0; k < 3; ++k) {
     a.step(0.05);
@@ -315,7 +332,7 @@ TEST(CompositeFluid, RegridOntoItselfChangesNothing) {
   }
   double diff = 0;
   for (int q = 0; q < 3; ++q)
-    for (size_t c = 0; c < hier->leafCount(); ++c)
+    for (size_t c = 0; c < a.grid().cellCount(); ++c)
       diff = std::max(diff, std::abs(a.velocity()[q][c] - b.velocity()[q][c]));
   std::printf("regridded onto itself, 3 steps later: max velocity difference %.2e\n", diff);
   EXPECT_LT(diff, 1e-7);
@@ -329,21 +346,12 @@ TEST(CompositeFluid, CheckpointRestartIsBitForBit) {
   // continue exactly as the run that never stopped (every array the step reads is in the file):
   // difference 0 after 3 more steps, on 3 levels with coarse-fine faces and a carried forcing.
   const int n = 32;
-  const double L = 2 * kPi, h = L / n;
+  const double h = 2 * kPi / n;
   const std::array<bool, 3> periodic{true, true, true};
-  auto hier = AmrHierarchy::build({n, n, 4}, periodic, h, 3, slab(h, 0.25 * L, 0.5 * L));
-  std::array<BoundaryType, 6> types;
-  types.fill(BoundaryType::Periodic);
-  CompositeFluidSettings s;
-  for (auto& f : s.faces) f.type = BoundaryType::Periodic;
-  s.viscosity = 0.05;
-  CompositeFluid a(std::make_shared<CompositeGrid>(hier, types), s);
-  for (size_t c = 0; c < hier->leafCount(); ++c) {
-    const auto x = hier->centre(c);
-    a.velocity()[0][c] = 0.5 + std::sin(x[0]) * std::cos(x[1]);
-    a.velocity()[1][c] = -std::cos(x[0]) * std::sin(x[1]);
-  }
-  a.projectInitial();
+  const std::array<BoundaryType, 6> types = periodicTypes();
+  const CompositeFluidSettings s = periodicSettings();
+  auto fluid = shearedTaylorGreen();
+  CompositeFluid& a = *fluid;
   // A forced block of leaves (a body at rest), so that the carried source is in the state.
   std::vector<int64_t> leaves;
   for (int64_t c = 0; c < 40; ++c) leaves.push_back(c);
