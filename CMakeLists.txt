@@ -23,6 +23,7 @@ endif()
 add_subdirectory(engine)
 add_subdirectory(geometry)
 add_subdirectory(solvers)
+add_subdirectory(run)
 add_subdirectory(apps)
 
 if(HFDIB_BUILD_TESTS)

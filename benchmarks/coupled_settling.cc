@@ -16,7 +16,7 @@
 #include <string>
 
 #include "geometry/Shapes.h"
-#include "solvers/Simulation.h"
+#include "run/Simulation.h"
 #include "solvers/coupling/CoupledSystem.h"
 
 using namespace hfdib;

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/Simulation.h"
+#include "run/Simulation.h"
 #include "solvers/fluid/FluidSolver.h"
 
 using namespace hfdib;

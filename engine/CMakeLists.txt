@@ -8,6 +8,7 @@ add_library(hfdib_engine
   AmrOutput.cc
   Log.cc
   RunControl.cc
+  Checkpoint.cc
   SteadyStatistics.cc
   Output.cc
   VdbOutput.cc

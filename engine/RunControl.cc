@@ -1,5 +1,7 @@
 #include "engine/RunControl.h"
 
+#include <algorithm>
+
 #include "engine/Errors.h"
 #include "engine/Log.h"
 
@@ -27,9 +29,14 @@ void declareRunParameters(ParameterSet& p) {
                 "Simulated time between field snapshots (0: only the final state).");
   p.declareBool("output.vdb", true, "Write OpenVDB snapshots (fields_NNNNN.vdb).");
   p.declareBool("output.xdmf", true, "Write XDMF/HDF5 snapshots for ParaView (fields_NNNNN.xmf).");
-  p.declareReal("output.checkpoint_interval", 600.0, 0.0, 1e9, "s (wall clock)",
-                "Wall-clock time between checkpoints (OUTDIR/checkpoint.bin, also written at the "
-                "end); restart with 'hfdib run CASE --restart OUTDIR/checkpoint.bin'. 0: off.");
+  p.declareReal("output.checkpoint_minutes", 10.0, 0.0, 1e9, "min (wall clock)",
+                "Wall-clock time between checkpoints (OUTDIR/checkpoint_NNNNNNNN.h5, NNNNNNNN the "
+                "step; the last two are kept, and one is written at the end and when the run is "
+                "stopped by SIGINT or SIGTERM); continue with 'hfdib run CASE -o OUTDIR "
+                "--restart'. 0 and output.checkpoint_every = 0: no checkpoints.");
+  p.declareInt("output.checkpoint_every", 0, 0, 1000000000, "steps",
+               "Steps between checkpoints, besides output.checkpoint_minutes (0: by wall time "
+               "only).");
 }
 
 TimeControl timeControlFromParameters(const ParameterSet& p) {
@@ -51,24 +58,40 @@ OutputControl outputControlFromParameters(const ParameterSet& p) {
   o.fieldsInterval = p.getReal("output.fields_interval");
   o.vdb = p.getBool("output.vdb");
   o.xdmf = p.getBool("output.xdmf");
-  o.checkpointSeconds = p.getReal("output.checkpoint_interval");
+  o.checkpointSeconds = 60 * p.getReal("output.checkpoint_minutes");
+  o.checkpointEvery = p.getInt("output.checkpoint_every");
   return o;
 }
 
-ProgressReporter::ProgressReporter(double endTime)
-    : endTime_(endTime), start_(std::chrono::steady_clock::now()) {}
+ProgressReporter::ProgressReporter(double endTime, long maxSteps, long startStep, double startTime)
+    : endTime_(endTime),
+      maxSteps_(maxSteps),
+      startStep_(startStep),
+      startTime_(startTime),
+      start_(std::chrono::steady_clock::now()) {}
+
+double ProgressReporter::eta(long step, double time) const {
+  // The fraction of the run still to go, by time.end or by time.max_steps, whichever comes
+  // first, measured from where this process started (a restart included).
+  double done = time - startTime_, left = endTime_ - time;
+  double fraction = done > 0 ? left / done : 0;
+  if (maxSteps_ > 0 && step > startStep_) {
+    const double byStep = double(maxSteps_ - step) / double(step - startStep_);
+    fraction = done > 0 ? std::min(fraction, byStep) : byStep;
+  }
+  return std::max(0.0, wallSeconds() * fraction);
+}
 
 double ProgressReporter::wallSeconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
 void ProgressReporter::report(long step, double time, double dt, double cfl, double divergence,
-                              int pressureIterations) {
-  const double wall = wallSeconds();
-  const double eta = time > 0 ? wall * (endTime_ - time) / time : 0;
-  logger().info("step {:7d}  t {:.5e}  dt {:.3e}  CFL {:.3f}  div {:.2e}  p-iter {:2d}  wall {:.1f}s"
-                "  ETA {:.1f}s",
-                step, time, dt, cfl, divergence, pressureIterations, wall, std::max(0.0, eta));
+                              int pressureIterations, const std::string& extra) {
+  logger().info("step {:7d}  t {:.5e}  dt {:.3e}  CFL {:.3f}  div {:.2e}  p-iter {:2d}{}{}  wall "
+                "{:.1f}s  ETA {:.1f}s",
+                step, time, dt, cfl, divergence, pressureIterations, extra.empty() ? "" : "  ",
+                extra, wallSeconds(), eta(step, time));
 }
 
 }  // namespace hfdib

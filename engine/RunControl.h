@@ -24,22 +24,28 @@ struct OutputControl {
   bool vdb = true;
   bool xdmf = true;
   double checkpointSeconds = 600;  ///< wall-clock seconds between checkpoints (0: off)
+  long checkpointEvery = 0;        ///< steps between checkpoints (0: off)
+  bool checkpoints() const { return checkpointSeconds > 0 || checkpointEvery > 0; }
 };
 
 void declareRunParameters(ParameterSet& params);
 TimeControl timeControlFromParameters(const ParameterSet& params);
 OutputControl outputControlFromParameters(const ParameterSet& params);
 
-/// Logs "step, time, dt, CFL, divergence, wall time, ETA" lines.
+/// Logs "step, time, dt, CFL, divergence, wall time, ETA" lines. The ETA counts to time.end or
+/// time.max_steps (0: none), whichever comes first, at the pace since (startStep, startTime).
 class ProgressReporter {
  public:
-  explicit ProgressReporter(double endTime);
+  ProgressReporter(double endTime, long maxSteps, long startStep = 0, double startTime = 0);
   void report(long step, double time, double dt, double cfl, double divergence,
-              int pressureIterations);
+              int pressureIterations, const std::string& extra = "");
   double wallSeconds() const;
+  double eta(long step, double time) const;
 
  private:
   double endTime_;
+  long maxSteps_, startStep_;
+  double startTime_;
   std::chrono::steady_clock::time_point start_;
 };
 

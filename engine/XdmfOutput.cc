@@ -16,8 +16,11 @@ void writeDataset(hid_t file, const std::string& name, const std::array<int, 3>&
                   const std::vector<float>& data, int components) {
   hsize_t dims[4] = {hsize_t(n[2]), hsize_t(n[1]), hsize_t(n[0]), hsize_t(components)};
   hid_t space = H5Screate_simple(components > 1 ? 4 : 3, dims, nullptr);
-  hid_t set = H5Dcreate2(file, name.c_str(), H5T_NATIVE_FLOAT, space, H5P_DEFAULT, H5P_DEFAULT,
+  hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_obj_track_times(dcpl, 0);  // no creation time: the same state gives the same bytes
+  hid_t set = H5Dcreate2(file, name.c_str(), H5T_NATIVE_FLOAT, space, H5P_DEFAULT, dcpl,
                          H5P_DEFAULT);
+  H5Pclose(dcpl);
   herr_t status = H5Dwrite(set, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
   H5Dclose(set);
   H5Sclose(space);

@@ -1,4 +1,5 @@
-# hfdib_solvers: the physics (fluid now; IB coupling, DEM, colloids later) and the run driver.
+# hfdib_solvers: the physics: the fluid, the adaptive grid, the coupling, the rheometer's set-up.
+# The runs that drive them are in run/ (hfdib_run).
 add_library(hfdib_solvers
   fluid/PoissonMultigrid.cc
   fluid/MacGrid.cc
@@ -12,10 +13,9 @@ add_library(hfdib_solvers
   amr/FixedSphereCase.cc
   amr/MovingSphere.cc
   amr/SettlingSphereCase.cc
-  amr/AdaptiveRun.cc
   amr/AdaptiveCheckpoint.cc
-  amr/AdaptiveCoupledRun.cc
   amr/CompositeBodies.cc
+  amr/CompositeBodiesCheckpoint.cc
   amr/Regrid.cc
   coupling/ImmersedBoundary.cc
   coupling/ImplicitUpdate.cc
@@ -23,13 +23,9 @@ add_library(hfdib_solvers
   coupling/StaticWalls.cc
   coupling/CoupledSystem.cc
   coupling/VirtualMass.cc
-  RunLoop.cc
-  RunOutput.cc
-  BodySeries.cc
-  CoupledRun.cc
+  coupling/CouplingCheckpoint.cc
   rheology/Rheometer.cc
   rheology/Seeding.cc
-  Simulation.cc
 )
 target_include_directories(hfdib_solvers PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(hfdib_solvers PRIVATE ${CHOLMOD_INCLUDE_DIR})

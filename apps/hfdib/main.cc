@@ -12,7 +12,7 @@
 #include "engine/Version.h"
 #include "apps/hfdib/Ct2Vdb.h"
 #include "apps/hfdib/SynthWall.h"
-#include "solvers/Simulation.h"
+#include "run/Simulation.h"
 
 int main(int argc, char** argv) {
   using namespace hfdib;
@@ -36,7 +36,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   run->add_flag("--dry-run", dryRun, "Check the case and print the setup; write nothing");
   std::string restart;
-  run->add_option("--restart", restart, "Continue from a checkpoint (OUTDIR/checkpoint.bin)");
+  run->add_option("--restart", restart,
+                  "Continue from a checkpoint: a checkpoint_NNNNNNNN.h5 file, a folder (its latest "
+                  "checkpoint), or nothing (the latest in the output folder)")
+      ->expected(0, 1);
   run->add_option("--log", verbosity, "Verbosity: quiet, normal, debug")
       ->check(CLI::IsMember({"quiet", "normal", "debug"}));
 
@@ -82,11 +85,11 @@ int main(int argc, char** argv) {
     RunOptions options;
     options.caseSource = casePath;
     options.dryRun = dryRun;
-    options.restartPath = restart;
+    options.restartPath = run->count("--restart") ? (restart.empty() ? "latest" : restart) : "";
     options.outputDir =
         outDir.empty() ? "out/" + std::filesystem::path(casePath).stem().string() : outDir;
-    runCase(params, options);
-    return 0;
+    const RunSummary summary = runCase(params, options);
+    return summary.interrupted ? kExitInterrupted : 0;
   } catch (const InputError& e) {
     logger().error("{}", e.what());
     return 2;

@@ -93,6 +93,10 @@ class CompositeBodies {
   /// C = 0 the ratio must exceed it), and the longest step in rotational relaxation times.
   double minDensityRatio() const { return vm_.coefficient() > 0 ? 0.01 : 1.0; }
   double maxStepOverRelaxation() const { return vm_.coefficient() > 0 ? 1.0 : 2.0; }
+  /// What the next step and regrid read, in group g of a checkpoint
+  /// (CompositeBodiesCheckpoint.cc).
+  void save(CheckpointWriter& out, const std::string& g) const;
+  void restore(const CheckpointReader& in, const std::string& g);
 
  private:
   struct Inside {

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/Checkpoint.h"
 #include "solvers/amr/CompositeGrid.h"
 #include "solvers/amr/CompositeMultigrid.h"
 
@@ -150,10 +151,10 @@ class CompositeFluid {
   int lastPressureIterations() const { return pressureIterations_; }
   /// The state a restart needs (velocities, face velocities and quarters, pressure, the
   /// Adams-Bashforth history, the carried forcing, the pressure solve's initial guess, time and
-  /// step; AdaptiveCheckpoint.cc), for a
-  /// fluid on the same hierarchy. loadState throws InputError naming `source` on a mismatch.
-  void saveState(std::ostream& out) const;
-  void loadState(std::istream& in, const std::string& source);
+  /// step; AdaptiveCheckpoint.cc) in group `group` of a checkpoint, for a fluid on the same
+  /// hierarchy. restore throws InputError naming the file on a mismatch.
+  void save(CheckpointWriter& out, const std::string& group) const;
+  void restore(const CheckpointReader& in, const std::string& group);
   int lastMomentumIterations() const { return momentumIterations_; }
 
  private:

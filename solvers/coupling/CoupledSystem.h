@@ -121,6 +121,11 @@ class CoupledSystem {
   /// (r: the volume-equivalent radius); 1e300 without free bodies or viscosity. step(dt) refuses
   /// dt > maxStepOverRelaxation() times this.
   double minRelaxationTime() const;
+  /// What one step hands the next (the forcing's carried sources and inside momentum, the
+  /// virtual mass's accelerations) in group g of a checkpoint (CouplingCheckpoint.cc); the fluid
+  /// and the DEM are saved by their owners.
+  void save(CheckpointWriter& out, const std::string& g) const;
+  void restore(const CheckpointReader& in, const std::string& g);
 
  private:
   void syncBodies();

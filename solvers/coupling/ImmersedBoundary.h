@@ -34,6 +34,7 @@
 #include <functional>
 #include <vector>
 
+#include "engine/Checkpoint.h"
 #include "geometry/DenseDistance.h"
 #include "geometry/LevelSet.h"
 #include "geometry/Shapes.h"
@@ -188,6 +189,9 @@ class ImmersedBoundary {
   static double defaultBandRelaxation(double h, double nu) { return kBandRelaxation * h * h / nu; }
 
   const std::vector<BodyCover>& covers() const { return covers_; }
+  /// The state the next step reads (carried sources, inside momentum; CouplingCheckpoint.cc).
+  void save(CheckpointWriter& out, const std::string& g) const;
+  void restore(const CheckpointReader& in, const std::string& g);
   const std::vector<HydroLoad>& loads() const { return loads_; }
   /// The links' force on each DEM wall over the last step (indexed by Link::wall; N): the load
   /// a wall takes from the bodies through the sub-grid lubrication, besides the fluid's shear

@@ -8,7 +8,10 @@
 // The added terms cancel to O(dt) at a steady or slowly changing motion; contacts act on the
 // body's own mass. Shared by the uniform coupling (CoupledSystem) and the adaptive one
 // (CompositeBodies).
+#include <string>
 #include <vector>
+
+#include "engine/Checkpoint.h"
 
 #include "solvers/coupling/ImmersedBoundary.h"
 #include "solvers/dem/DemSystem.h"
@@ -24,6 +27,9 @@ class VirtualMass {
   /// m g), with the virtual-mass terms for free bodies when C > 0. Keeps a* for the next step.
   void demLoads(const dem::DemSystem& dem, const std::vector<HydroLoad>& loads,
                 double fluidDensity, std::vector<Vec3>& force, std::vector<Vec3>& torque);
+  /// a* and alpha* in group g of a checkpoint (CouplingCheckpoint.cc).
+  void save(CheckpointWriter& out, const std::string& g) const;
+  void restore(const CheckpointReader& in, const std::string& g);
 
  private:
   double c_;

@@ -15,7 +15,8 @@ add_library(hfdib_dem
   DemCase.cc
   DemCaseBuild.cc
   DemCasePour.cc
-  DemCaseRun.cc
+  DemCaseOutput.cc
+  DemCheckpoint.cc
   DemCaseColloid.cc
 )
 target_include_directories(hfdib_dem PUBLIC ${PROJECT_SOURCE_DIR})

@@ -19,12 +19,6 @@ namespace hfdib::dem {
 /// Declares dem.*, output.scene_vdb and the groups material, shape, wall, body, pour.
 void declareDemParameters(ParameterSet& params);
 
-struct DemRunResult {
-  long steps = 0;
-  double time = 0;
-  double wallSeconds = 0;
-};
-
 /// One body as built from the case: its table name ("body.ball", "pour.grains[17]").
 struct DemBodyInfo {
   std::string name;
@@ -51,7 +45,7 @@ class DemCase {
   DemSystem& system() { return *system_; }
   const DemSystem& system() const { return *system_; }
   const std::vector<DemBodyInfo>& bodies() const { return info_; }
-  /// The DEM step used by run(), s.
+  /// The DEM step of a dry run, s.
   double timeStep() const { return dt_; }
   /// The stable step: shortest contact duration / dem.steps_per_contact, s (1e300: no contacts).
   double stableTimeStep() const { return stable_; }
@@ -71,16 +65,15 @@ class DemCase {
                  const std::vector<std::pair<Vec3, Quat>>& poses, const std::string& name,
                  const std::string& where = "");
 
-  /// Runs to time.end (or time.max_steps) and writes into outputDir: series.csv, body_names.csv,
-  /// bodies_NNNNN.csv and snapshots.csv per output time, scene_NNNNN.vdb if output.scene_vdb.
-  /// Throws SimulationError when a body's state becomes NaN/Inf.
-  DemRunResult run(const std::string& outputDir, const TimeControl& time,
-                   const OutputControl& output);
+  /// bodies_NNNNN.csv (pose and velocities of every body) and, with output.scene_vdb,
+  /// scene_NNNNN.vdb in dir. The run itself is run/DemRun.cc.
+  void writeSnapshot(const std::string& dir, int index) const;
+  /// dem.reference_speed, m/s: the speed the contacts' step was chosen for.
+  double referenceSpeed() const { return referenceSpeed_; }
 
  private:
   struct Builder;
   friend struct Builder;
-  void writeSnapshot(const std::string& dir, int index, long step) const;
   /// stable_ and dt_ from the bodies present (after addBodies).
   void updateTimeStep();
 

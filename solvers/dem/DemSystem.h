@@ -16,6 +16,7 @@
 #include <memory>
 #include <vector>
 
+#include "engine/Checkpoint.h"
 #include "solvers/dem/BroadPhase.h"
 #include "solvers/dem/ColloidModel.h"
 #include "solvers/dem/ContactLaw.h"
@@ -122,6 +123,11 @@ class DemSystem {
 
   /// Prepares laws and caches; called by the first step (or explicitly after changes).
   void finalize();
+  /// The state a run continues from bit for bit (bodies, time, the last forces, the contacts'
+  /// springs; DemCheckpoint.cc) in group g of a checkpoint; restore: InputError on another
+  /// body count.
+  void save(CheckpointWriter& out, const std::string& g) const;
+  void restore(const CheckpointReader& in, const std::string& g);
   /// One DEM step of dt.
   void step(double dt);
   /// Advances by dtOuter in sub-steps no longer than the stable DEM step; external forces and

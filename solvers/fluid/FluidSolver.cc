@@ -4,10 +4,7 @@
 
 #include <chrono>
 #include <cmath>
-#include <istream>
-#include <ostream>
 
-#include "engine/BinaryIo.h"
 #include "engine/Errors.h"
 #include "engine/Log.h"
 #include "solvers/fluid/ParallelOps.h"
@@ -338,60 +335,48 @@ std::vector<double> FluidSolver::cellCentredVelocity(int a) const {
   return out;
 }
 
-namespace {
-
-constexpr char kCheckpointMagic[8] = {'H', 'F', 'D', 'I', 'B', 'C', 'K', '2'};
-
-using binary::readArray;
-using binary::readPod;
-using binary::writeArray;
-using binary::writePod;
-
-}  // namespace
-
-void FluidSolver::saveState(std::ostream& out) const {
-  out.write(kCheckpointMagic, sizeof(kCheckpointMagic));
-  for (int a = 0; a < 3; ++a) writePod(out, int32_t(case_.cells[a]));
-  writePod(out, uint64_t(topo_->fluidCount()));
-  writePod(out, uint64_t(topo_->cellCount()));
-  writePod(out, time_);
-  writePod(out, dtPrev_);
-  writePod(out, int64_t(steps_));
-  for (int a = 0; a < 3; ++a) writeArray(out, u_[a]);
-  for (int a = 0; a < 3; ++a) writeArray(out, advPrev_[a]);
-  for (int a = 0; a < 3; ++a) writeArray(out, delta_[a]);  // initial guess of the next solve
-  writeArray(out, p_);
-  writeArray(out, phi_);
+void FluidSolver::save(CheckpointWriter& out, const std::string& group) const {
+  out.put(group + "/cells", std::vector<int64_t>{case_.cells[0], case_.cells[1], case_.cells[2]});
+  out.putInt(group + "/fluid_cells", int64_t(topo_->fluidCount()));
+  out.putInt(group + "/allocated_cells", int64_t(topo_->cellCount()));
+  out.put(group + "/time", time_);
+  out.put(group + "/previous_dt", dtPrev_);
+  out.putInt(group + "/steps", steps_);
+  for (int a = 0; a < 3; ++a) {
+    const std::string c = std::to_string(a);
+    out.put(group + "/velocity" + c, u_[a]);
+    out.put(group + "/advection_previous" + c, advPrev_[a]);
+    out.put(group + "/increment" + c, delta_[a]);  // initial guess of the next solve
+  }
+  out.put(group + "/pressure", p_);
+  out.put(group + "/pressure_increment", phi_);
 }
 
-void FluidSolver::loadState(std::istream& in, const std::string& source) {
-  char magic[8];
-  in.read(magic, sizeof(magic));
-  if (!in || std::string(magic, 8) != std::string(kCheckpointMagic, 8))
-    throw InputError(fmt::format("'{}' is not an HFDIB-VDB checkpoint", source));
-  int32_t cells[3];
-  uint64_t fluid = 0, allocated = 0;
-  for (auto& c : cells) readPod(in, c);
-  readPod(in, fluid);
-  readPod(in, allocated);
-  if (cells[0] != case_.cells[0] || cells[1] != case_.cells[1] || cells[2] != case_.cells[2] ||
-      fluid != topo_->fluidCount() || allocated != topo_->cellCount())
+void FluidSolver::restore(const CheckpointReader& in, const std::string& group) {
+  const std::vector<int64_t> cells = in.ints(group + "/cells");
+  const int64_t fluid = in.integer(group + "/fluid_cells");
+  const int64_t allocated = in.integer(group + "/allocated_cells");
+  if (cells.size() != 3 || cells[0] != case_.cells[0] || cells[1] != case_.cells[1] ||
+      cells[2] != case_.cells[2] || fluid != int64_t(topo_->fluidCount()) ||
+      allocated != int64_t(topo_->cellCount()))
     throw InputError(fmt::format(
         "checkpoint '{}' was written for a grid of {} x {} x {} cells ({} fluid); this case has "
         "{} x {} x {} ({} fluid)",
-        source, cells[0], cells[1], cells[2], fluid, case_.cells[0], case_.cells[1],
-        case_.cells[2], topo_->fluidCount()));
-  int64_t steps = 0;
-  readPod(in, time_);
-  readPod(in, dtPrev_);
-  readPod(in, steps);
-  steps_ = long(steps);
-  for (int a = 0; a < 3; ++a) readArray(in, u_[a]);
-  for (int a = 0; a < 3; ++a) readArray(in, advPrev_[a]);
-  for (int a = 0; a < 3; ++a) readArray(in, delta_[a]);
-  readArray(in, p_);
-  readArray(in, phi_);
-  if (!in) throw InputError(fmt::format("checkpoint '{}' is truncated", source));
+        in.path(), cells.size() > 0 ? cells[0] : 0, cells.size() > 1 ? cells[1] : 0,
+        cells.size() > 2 ? cells[2] : 0, fluid, case_.cells[0], case_.cells[1], case_.cells[2],
+        topo_->fluidCount()));
+  time_ = in.real(group + "/time");
+  dtPrev_ = in.real(group + "/previous_dt");
+  steps_ = long(in.integer(group + "/steps"));
+  const size_t n = topo_->cellCount();
+  for (int a = 0; a < 3; ++a) {
+    const std::string c = std::to_string(a);
+    u_[a] = in.reals(group + "/velocity" + c, u_[a].size());
+    advPrev_[a] = in.reals(group + "/advection_previous" + c, advPrev_[a].size());
+    delta_[a] = in.reals(group + "/increment" + c, delta_[a].size());
+  }
+  p_ = in.reals(group + "/pressure", n);
+  phi_ = in.reals(group + "/pressure_increment", n);
 }
 
 size_t FluidSolver::memoryBytes() const {

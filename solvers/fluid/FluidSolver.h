@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/Checkpoint.h"
 #include "solvers/fluid/FluidCase.h"
 #include "solvers/fluid/MacGrid.h"
 #include "solvers/fluid/PoissonMultigrid.h"
@@ -77,10 +78,10 @@ class FluidSolver {
   const PoissonMultigrid& pressureSolver() const { return *poisson_; }
   size_t memoryBytes() const;
 
-  /// Writes the full solver state (binary; restart is bitwise identical to an uninterrupted run).
-  void saveState(std::ostream& out) const;
-  /// Reads a state written by saveState for the same grid; throws InputError on a mismatch.
-  void loadState(std::istream& in, const std::string& source);
+  /// Writes the full solver state into `group` of a checkpoint (a restart continues bit for bit).
+  void save(CheckpointWriter& out, const std::string& group) const;
+  /// Reads a state written by save for the same grid; InputError on a mismatch.
+  void restore(const CheckpointReader& in, const std::string& group);
 
   /// Velocity component a at cell centres (average of the two faces), for output.
   std::vector<double> cellCentredVelocity(int a) const;

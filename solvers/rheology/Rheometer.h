@@ -21,7 +21,6 @@
 #include <vector>
 
 #include "engine/Parameters.h"
-#include "solvers/Simulation.h"
 #include "solvers/coupling/ImmersedBoundary.h"
 #include "solvers/dem/RigidBody.h"
 #include "solvers/rheology/Seeding.h"
@@ -72,8 +71,5 @@ double stressletViscosity(const RheometerSetup& s, const std::vector<coupling::H
 /// added to the DemCase as rheometer[i]. Throws InputError naming rheometer.volume_fraction.
 SeedingResult placeByCompression(dem::DemCase& demCase, const ParameterSet& params,
                                  const RheometerSetup& setup);
-
-/// Runs a case.solver = "rheology" case (params not yet configured).
-RunSummary runRheometerCase(ParameterSet params, const RunOptions& options);
 
 }  // namespace hfdib::rheology

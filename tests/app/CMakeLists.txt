@@ -34,13 +34,13 @@ set_tests_properties(app_casefile_docs_current PROPERTIES LABELS app)
 # Checkpoint and restart through the binary: 20 steps, then continue to 30 from the checkpoint.
 add_test(NAME app_restart COMMAND bash -c "set -e; rm -rf ${OUT}/restart; \
   ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/restart; \
-  test -f ${OUT}/restart/checkpoint.bin; \
+  test -f ${OUT}/restart/checkpoint_00000020.h5; \
   ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/restart --set time.max_steps=30 \
-    --restart ${OUT}/restart/checkpoint.bin 2>&1 | tee ${OUT}/restart.log; \
+    --restart 2>&1 | tee ${OUT}/restart.log; \
   grep -q 'restarted from .* at step 20' ${OUT}/restart.log; grep -q 'done: 30 steps' ${OUT}/restart.log; \
   test $(grep -c . ${OUT}/restart/series.csv) -eq 31")
 set_tests_properties(app_restart PROPERTIES LABELS app TIMEOUT 120)
-hfdib_app_test(restart_wrong_grid 2 "checkpoint .* was written for a grid of 16 x 16 x 8" run ${CASES}/tiny_cavity.toml -o @OUT@ --set domain.cells=[32,32,8] --set domain.size=[1,1,0.25] --restart ${OUT}/restart/checkpoint.bin)
+hfdib_app_test(restart_wrong_grid 2 "checkpoint .* was written for a grid of 16 x 16 x 8" run ${CASES}/tiny_cavity.toml -o @OUT@ --set domain.cells=[32,32,8] --set domain.size=[1,1,0.25] --restart ${OUT}/restart/checkpoint_00000020.h5)
 set_tests_properties(app_restart_wrong_grid PROPERTIES DEPENDS app_restart)
 
 # hfdib ct2vdb on a synthetic scan (channel of radius 6 voxels in a 24^3 block: porosity
@@ -72,7 +72,6 @@ hfdib_app_test(coupled_bad_gap_fade 2 "coupling.gap_free_cells = 1 must be below
 hfdib_app_test(coupled_through_wall 2 "coupled_through_wall.toml:[0-9]+: body.egg: it reaches 0.00[34][0-9]* m \\([0-9.]+ fluid cells\\) through the box face boundary.z_min \\(a no-slip wall face\\)" run ${CASES}/coupled_through_wall.toml -o @OUT@ --dry-run)
 hfdib_app_test(coupled_step_too_viscous 2 "time.dt_fixed = 2 s gives nu dt / h\\^2 = 30.2, above 16" run ${CASES}/coupled_tiny.toml -o @OUT@ --dry-run --set time.dt_fixed=2)
 hfdib_app_test(coupled_wall_shear 0 "done: 20 steps" run ${CASES}/coupled_wall_shear.toml -o @OUT@)
-hfdib_app_test(coupled_no_restart 2 "coupled cases .* have no checkpoints" run ${CASES}/coupled_tiny.toml -o @OUT@ --restart ${OUT}/none.bin)
 
 # Every example case must stay valid (checked with --dry-run: nothing is written).
 file(GLOB EXAMPLE_CASES ${PROJECT_SOURCE_DIR}/assets/cases/*/*.toml)
@@ -144,7 +143,6 @@ hfdib_app_test(dem_step_above_stable 2 "key 'dem.time_step' = 0.001 s is above t
 hfdib_app_test(dem_pour_does_not_fit 2 "dem_pour_too_many.toml:[0-9]+: pour.heap: only [0-9]+ of 500 bodies fitted" run ${CASES}/dem_pour_too_many.toml -o @OUT@)
 hfdib_app_test(dem_unknown_group_key 2 "dem_unknown_key.toml:7: unknown key 'material.glass.restitusion' \\(did you mean 'material.glass.restitution'\\?\\)" run ${CASES}/dem_unknown_key.toml -o @OUT@)
 hfdib_app_test(dem_set_missing_table 2 "--set material.glas.restitution: the case has no table \\[material.glas\\]" run ${CASES}/dem_drop.toml -o @OUT@ --set material.glas.restitution=0.9)
-hfdib_app_test(dem_no_restart 2 "DEM cases .* have no checkpoints" run ${CASES}/dem_drop.toml -o @OUT@ --restart ${OUT}/none.bin)
 # A level-set wall and a vdb shape, both read from the scene file of app_dem_drop_override (its
 # `particles` grid: a sphere of radius 5 mm at z = 25 mm): a ball dropped off-centre onto the
 # fixed sphere touches it, and a vdb-shaped body checks in.
@@ -223,17 +221,43 @@ hfdib_app_test(coupled_adaptive_dry_run 0 "dry run: case is valid; 1 bodies, [0-
 add_test(NAME app_adaptive_restart COMMAND bash -c "set -e; rm -rf ${OUT}/adaptive_restart ${OUT}/adaptive_straight; \
   A='--set refinement.levels=3 --set refinement.walls=true --set refinement.vorticity=1 --set refinement.regrid_every=5 --set domain.cells=[16,16,8]'; \
   ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/adaptive_restart $A; \
-  test -f ${OUT}/adaptive_restart/checkpoint.bin; \
+  test -f ${OUT}/adaptive_restart/checkpoint_00000020.h5; \
   ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/adaptive_restart $A --set time.max_steps=30 \
-    --restart ${OUT}/adaptive_restart/checkpoint.bin 2>&1 | tee ${OUT}/adaptive_restart.log; \
+    --restart ${OUT}/adaptive_restart 2>&1 | tee ${OUT}/adaptive_restart.log; \
   grep -q 'restarted from .* at step 20' ${OUT}/adaptive_restart.log; grep -q 'done: 30 steps' ${OUT}/adaptive_restart.log; \
   test $(grep -c . ${OUT}/adaptive_restart/series.csv) -eq 31; \
   ${HFDIB_BIN} run ${CASES}/tiny_cavity.toml -o ${OUT}/adaptive_straight $A --set time.max_steps=30; \
   test \"$(tail -1 ${OUT}/adaptive_restart/series.csv)\" = \"$(tail -1 ${OUT}/adaptive_straight/series.csv)\"; echo PASS")
 set_tests_properties(app_adaptive_restart PROPERTIES LABELS app TIMEOUT 120)
-hfdib_app_test(adaptive_restart_wrong_grid 2 "checkpoint .* was written for 16 x 16 x 8 finest cells of 0.0625 m on 3 levels; this case has 16 x 16 x 8 of 0.0625 m on 2" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=2 --set refinement.walls=true --set domain.cells=[16,16,8] --restart ${OUT}/adaptive_restart/checkpoint.bin)
-hfdib_app_test(adaptive_restart_uniform_checkpoint 2 "is not a checkpoint of an adaptive-grid run" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=3 --set refinement.walls=true --set domain.cells=[16,16,8] --restart ${OUT}/restart/checkpoint.bin)
+hfdib_app_test(adaptive_restart_wrong_grid 2 "checkpoint .* was written for 16 x 16 x 8 finest cells of 0.0625 m on 3 levels; this case has 16 x 16 x 8 of 0.0625 m on 2" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=2 --set refinement.walls=true --set domain.cells=[16,16,8] --restart ${OUT}/adaptive_restart)
+hfdib_app_test(adaptive_restart_uniform_checkpoint 2 "was written by a 'fluid' run .*this case is a 'adaptive_fluid' run" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=3 --set refinement.walls=true --set domain.cells=[16,16,8] --restart ${OUT}/restart/checkpoint_00000020.h5)
 hfdib_app_test(adaptive_levels_range 2 "key 'refinement.levels' = 7 is out of range; allowed: \\[1, 6\\]" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=7)
 hfdib_app_test(adaptive_vorticity_regrid 0 "[0-9]+ regrids \\(every 5 steps on \\|curl u\\| > 2 1/s\\)" run ${CASES}/tiny_cavity.toml -o @OUT@ --set refinement.levels=3 --set refinement.vorticity=2 --set refinement.regrid_every=5 --set domain.cells=[16,16,8])
 set_tests_properties(app_adaptive_restart_wrong_grid PROPERTIES DEPENDS app_adaptive_restart)
 set_tests_properties(app_adaptive_restart_uniform_checkpoint PROPERTIES DEPENDS app_restart)
+
+# Checkpoint and restart of every run kind, bit for bit (check_restart.sh: N steps straight
+# against N/2, a restart from the latest checkpoint, N/2 more; every output compared bytewise).
+set(RESTART ${CMAKE_CURRENT_SOURCE_DIR}/check_restart.sh ${HFDIB_BIN} ${OUT})
+set(ADAPTIVE_FLUID --set refinement.levels=3 --set refinement.walls=true --set refinement.vorticity=1
+  --set refinement.regrid_every=5 --set domain.cells=[16,16,8] --set output.fields_interval=0.05)
+add_test(NAME app_restart_bitwise_fluid COMMAND ${RESTART} fluid ${CASES}/tiny_cavity.toml 20
+  --set output.fields_interval=0.05 --set output.series_every=3)
+add_test(NAME app_restart_bitwise_adaptive_fluid COMMAND ${RESTART} adaptive_fluid
+  ${CASES}/tiny_cavity.toml 20 ${ADAPTIVE_FLUID})
+add_test(NAME app_restart_bitwise_dem COMMAND ${RESTART} dem ${CASES}/dem_drop.toml 3000
+  --set output.fields_interval=0.01)
+add_test(NAME app_restart_bitwise_coupled COMMAND ${RESTART} coupled ${CASES}/coupled_tiny.toml 6
+  --set time.end=1 --set output.fields_interval=0.02)
+add_test(NAME app_restart_bitwise_rheology COMMAND ${RESTART} rheology ${CASES}/rheology_tiny.toml 6)
+add_test(NAME app_restart_bitwise_adaptive_coupled COMMAND ${RESTART} adaptive_coupled
+  ${CASES}/coupled_tiny.toml 6 --set time.end=1 --set refinement.levels=2)
+set_tests_properties(app_restart_bitwise_fluid app_restart_bitwise_adaptive_fluid
+  app_restart_bitwise_dem app_restart_bitwise_coupled app_restart_bitwise_rheology
+  app_restart_bitwise_adaptive_coupled PROPERTIES LABELS app TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "PASS: ")
+# Restarting from another kind's checkpoint, or from what is not a checkpoint, is refused.
+hfdib_app_test(restart_other_kind 2 "was written by a 'fluid' run .*this case is a 'dem' run" run ${CASES}/dem_drop.toml -o @OUT@ --restart ${OUT}/fluid_split)
+set_tests_properties(app_restart_other_kind PROPERTIES DEPENDS app_restart_bitwise_fluid)
+hfdib_app_test(restart_not_a_checkpoint 2 "is not an HFDIB-VDB checkpoint" run ${CASES}/tiny_cavity.toml -o @OUT@ --restart ${CASES}/tiny_cavity.toml)
+hfdib_app_test(restart_no_checkpoint 2 "--restart: no checkpoint \\(checkpoint_NNNNNNNN.h5\\) in" run ${CASES}/tiny_cavity.toml -o @OUT@ --restart ${CASES})

@@ -1,4 +1,4 @@
-set(VLIBS hfdib_solvers)
+set(VLIBS hfdib_run)
 hfdib_add_test(NAME validation_couette LABEL validation SOURCES test_couette.cc LIBS ${VLIBS})
 hfdib_add_test(NAME validation_poiseuille LABEL validation SOURCES test_poiseuille.cc LIBS ${VLIBS})
 hfdib_add_test(NAME validation_taylor_green LABEL validation SOURCES test_taylor_green.cc LIBS ${VLIBS})

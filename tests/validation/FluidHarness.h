@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "solvers/RunLoop.h"
-#include "solvers/Simulation.h"
+#include "run/StepRule.h"
+#include "run/Simulation.h"
 #include "solvers/fluid/FluidSolver.h"
 
 namespace hfdib::test {

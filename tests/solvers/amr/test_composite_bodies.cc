@@ -16,7 +16,7 @@
 #include "engine/Errors.h"
 #include "engine/Log.h"
 #include "geometry/Shapes.h"
-#include "solvers/Simulation.h"
+#include "run/Simulation.h"
 #include "solvers/amr/CompositeBodies.h"
 #include "solvers/amr/FixedSphereCase.h"
 #include "solvers/amr/MovingSphere.h"

@@ -361,13 +361,14 @@ TEST(CompositeFluid, CheckpointRestartIsBitForBit) {
     a.setForcing(leaves, lambda, target);
     a.step(0.05);
   }
-  const std::string path = test::validationDir("amr_checkpoint") + "/checkpoint.bin";
-  writeAdaptiveCheckpoint(path, a, 7, 1.25);
-  int snapshot = 0;
-  double next = 0;
-  auto b = readAdaptiveCheckpoint(path, {n, n, 4}, periodic, h, 3, types, s, snapshot, next);
-  EXPECT_EQ(snapshot, 7);
-  EXPECT_EQ(next, 1.25);
+  const std::string path = test::validationDir("amr_checkpoint") + "/checkpoint.h5";
+  {
+    CheckpointWriter out(path, "adaptive_fluid");
+    saveAdaptiveFluid(out, "fluid", a);
+    out.commit();
+  }
+  const CheckpointReader in(path);
+  auto b = restoreAdaptiveFluid(in, "fluid", {n, n, 4}, periodic, h, 3, types, s);
   ASSERT_EQ(b->grid().cellCount(), a.grid().cellCount());
   for (int k = 0; k < 3; ++k) {
     a.setForcing(leaves, lambda, target);
@@ -386,8 +387,7 @@ TEST(CompositeFluid, CheckpointRestartIsBitForBit) {
   EXPECT_EQ(diff, 0.0);
   EXPECT_EQ(b->steps(), a.steps());
   // Another box is refused, naming the file.
-  EXPECT_THROW(readAdaptiveCheckpoint(path, {n, n, 8}, periodic, h, 3, types, s, snapshot, next),
-               InputError);
+  EXPECT_THROW(restoreAdaptiveFluid(in, "fluid", {n, n, 8}, periodic, h, 3, types, s), InputError);
 }
 
 }  // namespace

@@ -15,7 +15,7 @@
 #include <numbers>
 
 #include "geometry/Shapes.h"
-#include "solvers/RunLoop.h"
+#include "run/StepRule.h"
 #include "solvers/coupling/ImmersedBoundary.h"
 #include "solvers/coupling/StaticWalls.h"
 #include "tests/support/ValidationSummary.h"

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "geometry/Shapes.h"
-#include "solvers/CoupledRun.h"
+#include "run/CoupledRun.h"
 #include "solvers/coupling/CoupledSystem.h"
 #include "tests/support/ValidationSummary.h"
 #include "tests/validation/FluidHarness.h"

@@ -20,7 +20,7 @@
 #include "geometry/Shapes.h"
 #include "solvers/coupling/ImmersedBoundary.h"
 #include "solvers/coupling/StaticWalls.h"
-#include "solvers/CoupledRun.h"
+#include "run/CoupledRun.h"
 #include "tests/support/ValidationSummary.h"
 #include "tests/validation/FluidHarness.h"
 

@@ -18,8 +18,8 @@
 #include <string>
 
 #include "engine/Log.h"
-#include "solvers/CoupledRun.h"
-#include "solvers/Simulation.h"
+#include "run/CoupledRun.h"
+#include "run/Simulation.h"
 #include "solvers/dem/GapResistance.h"
 #include "tests/support/CsvTable.h"
 #include "tests/support/ValidationSummary.h"

@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "engine/Log.h"
-#include "solvers/CoupledRun.h"
-#include "solvers/Simulation.h"
+#include "run/CoupledRun.h"
+#include "run/Simulation.h"
 #include "solvers/dem/Lubrication.h"
 #include "tests/solvers/coupling/BrennerSeries.h"
 #include "tests/support/CsvTable.h"

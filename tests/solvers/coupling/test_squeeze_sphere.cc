@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "engine/Log.h"
-#include "solvers/CoupledRun.h"
-#include "solvers/Simulation.h"
+#include "run/CoupledRun.h"
+#include "run/Simulation.h"
 #include "tests/solvers/coupling/BrennerSeries.h"
 #include "tests/support/CsvTable.h"
 #include "tests/support/ValidationSummary.h"

@@ -2,10 +2,12 @@
 // for bit (the reference is the uninterrupted run of the same code, an exact identity).
 #include <gtest/gtest.h>
 
-#include <sstream>
+#include <filesystem>
 
+#include "engine/Checkpoint.h"
 #include "engine/Errors.h"
-#include "solvers/Simulation.h"
+#include "engine/Output.h"
+#include "run/Simulation.h"
 #include "solvers/fluid/FluidSolver.h"
 
 using namespace hfdib;
@@ -26,10 +28,14 @@ TEST(Checkpoint, RestartIsBitwiseIdentical) {
   for (int i = 0; i < 30; ++i) straight.step(i < 15 ? dt : 0.7 * dt);  // a step change, for AB2
   FluidSolver first(cavity(16));
   for (int i = 0; i < 20; ++i) first.step(i < 15 ? dt : 0.7 * dt);
-  std::stringstream buffer;
-  first.saveState(buffer);
+  const std::string path = (std::filesystem::temp_directory_path() / "hfdib_fluid_ck.h5").string();
+  {
+    CheckpointWriter out(path, "fluid");
+    first.save(out, "fluid");
+    out.commit();
+  }
   FluidSolver resumed(cavity(16));
-  resumed.loadState(buffer, "memory");
+  resumed.restore(CheckpointReader(path), "fluid");
   EXPECT_EQ(resumed.stepCount(), 20);
   for (int i = 20; i < 30; ++i) resumed.step(0.7 * dt);
   double maxDiff = 0;
@@ -43,10 +49,17 @@ TEST(Checkpoint, RestartIsBitwiseIdentical) {
 
 TEST(Checkpoint, GridMismatchIsAnInputError) {
   FluidSolver a(cavity(16));
-  std::stringstream buffer;
-  a.saveState(buffer);
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string path = (dir / "hfdib_fluid_ck16.h5").string();
+  {
+    CheckpointWriter out(path, "fluid");
+    a.save(out, "fluid");
+    out.commit();
+  }
   FluidSolver b(cavity(32));
-  EXPECT_THROW(b.loadState(buffer, "memory"), InputError);
-  std::stringstream garbage("not a checkpoint");
-  EXPECT_THROW(b.loadState(garbage, "garbage"), InputError);
+  EXPECT_THROW(b.restore(CheckpointReader(path), "fluid"), InputError);
+  const std::string garbage = (dir / "hfdib_garbage.h5").string();
+  writeFileAtomic(garbage, "not a checkpoint");
+  EXPECT_THROW(CheckpointReader{garbage}, InputError);
+  EXPECT_THROW(CheckpointReader(path).expectKind("coupled"), InputError);
 }

@@ -19,6 +19,7 @@
 
 #include "engine/Errors.h"
 #include "engine/Log.h"
+#include "run/RheometerRun.h"
 #include "solvers/rheology/Rheometer.h"
 #include "tests/support/CsvTable.h"
 #include "tests/support/ValidationSummary.h"

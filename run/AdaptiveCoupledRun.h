@@ -9,7 +9,7 @@
 // coupling.static_cells_inactive do not apply (logged). Outputs: series.csv, bodies.csv,
 // body_names.csv, fields_NNNNN.vdb with the solid fraction `solid` (no XDMF).
 #include "engine/Parameters.h"
-#include "solvers/Simulation.h"
+#include "run/Simulation.h"
 
 namespace hfdib {
 

@@ -9,11 +9,12 @@
 #include <functional>
 #include <string>
 
+#include "engine/Checkpoint.h"
 #include "engine/Parameters.h"
-#include "solvers/Simulation.h"
+#include "run/Simulation.h"
 #include "solvers/dem/DemCase.h"
-#include "solvers/fluid/FluidCase.h"
 #include "solvers/dem/Lubrication.h"
+#include "solvers/fluid/FluidCase.h"
 
 namespace hfdib {
 
@@ -39,6 +40,11 @@ struct CoupledRunHooks {
   std::function<void(const FluidSolver&, const coupling::CoupledSystem&, double dt)> step;
   /// After the last step, with the output folder (summary outputs, written atomically).
   std::function<void(const std::string& outputDir)> finish;
+  /// The driver's own state in checkpoints (its records so far), and the checkpoint kind that
+  /// names the driver ("rheology"; empty: "coupled").
+  std::function<void(CheckpointWriter&)> save;
+  std::function<void(const CheckpointReader&)> restore;
+  std::string kind;
 };
 
 /// Declares the coupling.* keys.

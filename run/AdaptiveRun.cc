@@ -1,4 +1,4 @@
-#include "solvers/amr/AdaptiveRun.h"
+#include "run/AdaptiveRun.h"
 
 #include <fmt/format.h>
 
@@ -11,9 +11,10 @@
 #include "engine/Output.h"
 #include "engine/RunControl.h"
 #include "engine/Version.h"
-#include "solvers/RunOutput.h"
+#include "run/RunOutput.h"
+#include "run/TimeLoop.h"
 #include "solvers/amr/AdaptiveCheckpoint.h"
-#include "solvers/amr/AdaptiveRunParts.h"
+#include "run/AdaptiveRunParts.h"
 #include "solvers/amr/CompositeFluid.h"
 #include "solvers/amr/Regrid.h"
 #include "solvers/fluid/ParallelOps.h"
@@ -182,9 +183,6 @@ void logGrid(const AmrHierarchy& h, const CompositeGrid& grid, const FluidCase& 
 
 void checkCase(const ParameterSet& params, const RunOptions& options, const FluidCase& fc,
                const TimeControl& tc) {
-  if (!options.restartPath.empty() && params.getString("case.solver") != "fluid")
-    throw InputError("--restart: coupled runs on the adaptive grid (refinement.levels > 1) have "
-                     "no checkpoints yet");
   if (fc.region != "box")
     throw InputError(fmt::format("domain.region = \"{}\": adaptive-grid runs (refinement.levels "
                                  "> 1) support the box only",
@@ -205,137 +203,147 @@ void checkCase(const ParameterSet& params, const RunOptions& options, const Flui
 
 using namespace adaptive;
 
+namespace {
+
+/// The adaptive fluid kind of the one time loop (run/TimeLoop.h): the composite grid, rebuilt
+/// every refinement.regrid_every steps on the vorticity when refinement.vorticity > 0.
+class AdaptiveStepper : public run::Stepper {
+ public:
+  AdaptiveStepper(const ParameterSet& params, const FluidCase& fc, const std::string& dir)
+      : fc_(fc),
+        dir_(dir),
+        levels_(int(params.getInt("refinement.levels"))),
+        staticCriterion_(criterionFromParameters(params, fc, false)),
+        vorticity_(params.getReal("refinement.vorticity")),
+        regridEvery_(params.getInt("refinement.regrid_every")) {
+    auto h = AmrHierarchy::build(fc.cells, periodic(), fc.voxelSize, levels_, staticCriterion_);
+    fluid_ = std::make_unique<CompositeFluid>(std::make_shared<CompositeGrid>(h, types(fc)),
+                                              settingsFromCase(fc));
+    setInitialField(*fluid_, fc);
+    m_ = maxSpeeds(*fluid_);
+  }
+  const CompositeFluid& fluid() const { return *fluid_; }
+
+  std::string kind() const override { return "adaptive_fluid"; }
+  long steps() const override { return fluid_->steps(); }
+  double time() const override { return fluid_->time(); }
+  double stepLimit(const TimeControl& tc) override {
+    return timeStep(tc, fc_, m_, tc.endTime - fluid_->time());
+  }
+  void beforeStep(const std::string&) override {
+    if (vorticity_ > 0 && fluid_->steps() > 0 && fluid_->steps() % regridEvery_ == 0) regrid();
+  }
+  run::StepReport step(double dt) override {
+    U_ = detail::referenceSpeed(fc_, m_);
+    if (measureSteady_) before_ = fluid_->velocity();
+    fluid_->step(dt);
+    m_ = maxSpeeds(*fluid_);
+    const double h = fc_.voxelSize;
+    cfl_ = (m_[0] + m_[1] + m_[2]) * dt / h;
+    div_ = fluid_->maxDivergence() * h / U_;
+    return {cfl_, div_, fluid_->lastPressureIterations(), ""};
+  }
+  void check(double, const std::string&) override {}
+  double steadiness(double dt) override {
+    if (!measureSteady_) return -1;
+    double change = 0;  // max |du| / dt h / U^2, as the uniform solver
+    for (int a = 0; a < 3; ++a)
+      change = std::max(change, parallelMax(before_[a].size(), [&](size_t c) {
+                          return std::abs(fluid_->velocity()[a][c] - before_[a][c]);
+                        }));
+    return change / dt * fc_.voxelSize / (U_ * U_);
+  }
+  void measureSteadiness() { measureSteady_ = true; }
+
+  std::vector<std::string> appendedFiles() const override { return {"series.csv"}; }
+  void openOutputs(bool append) override {
+    series_ = CsvSeries(dir_ + "/series.csv",
+                        {"step", "time", "dt", "cfl", "kinetic_energy", "max_divergence_h_over_U",
+                         "pressure_iterations", "momentum_iterations", "leaves"},
+                        append);
+  }
+  void writeRow(double dt) override {
+    series_.append({double(fluid_->steps()), fluid_->time(), dt, cfl_,
+                    kineticEnergy(*fluid_, fc_.density), div_,
+                    double(fluid_->lastPressureIterations()),
+                    double(fluid_->lastMomentumIterations()),
+                    double(fluid_->grid().hierarchy().leafCount())});
+  }
+  std::string writeSnapshot(int index) override {
+    return writeFields(*fluid_, fc_, dir_, index);
+  }
+  void save(CheckpointWriter& out) const override { saveAdaptiveFluid(out, "fluid", *fluid_); }
+  void restore(const CheckpointReader& in) override {
+    fluid_ = restoreAdaptiveFluid(in, "fluid", fc_.cells, periodic(), fc_.voxelSize, levels_,
+                                  types(fc_), settingsFromCase(fc_));
+    m_ = maxSpeeds(*fluid_);
+  }
+  void finish(RunSummary& summary) override {
+    const size_t leaves = fluid_->grid().hierarchy().leafCount();
+    summary.fluidCells = leaves;
+    if (regrids_ > 0)
+      logger().info("{} regrids (every {} steps on |curl u| > {:.4g} 1/s), {:.2f} s: {:.1f} % of "
+                    "the run; {} leaves at the end",
+                    regrids_, regridEvery_, vorticity_, regridSeconds_,
+                    100 * regridSeconds_ / std::max(1e-9, summary.wallSeconds), leaves);
+    logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s ({:.3f} us per leaf per step); "
+                  "fields in {}",
+                  summary.steps, summary.time, summary.wallSeconds,
+                  summary.steps ? 1e6 * summary.wallSeconds / double(summary.steps) / double(leaves)
+                                : 0.0,
+                  summary.lastSnapshot);
+  }
+
+ private:
+  std::array<bool, 3> periodic() const {
+    return {fc_.periodic(0), fc_.periodic(1), fc_.periodic(2)};
+  }
+  /// Rebuilds the grid on the static criteria and the current vorticity, and moves the state.
+  void regrid() {
+    const auto t0 = std::chrono::steady_clock::now();
+    fluid_ = regridOnVorticity(*fluid_, staticCriterion_, vorticity_, types(fc_),
+                               settingsFromCase(fc_));
+    regridSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++regrids_;
+    logger().debug("regrid at step {}: {} leaves", fluid_->steps(),
+                   fluid_->grid().hierarchy().leafCount());
+  }
+
+  FluidCase fc_;
+  std::string dir_;
+  int levels_;
+  AmrHierarchy::Criterion staticCriterion_;
+  double vorticity_;
+  long regridEvery_;
+  std::unique_ptr<CompositeFluid> fluid_;
+  CsvSeries series_;
+  std::array<std::vector<double>, 3> before_;
+  bool measureSteady_ = false;
+  Vec3d m_{0, 0, 0};
+  double U_ = 1, cfl_ = 0, div_ = 0, regridSeconds_ = 0;
+  int regrids_ = 0;
+};
+
+}  // namespace
+
 RunSummary runAdaptiveCase(const ParameterSet& params, const RunOptions& options) {
   const FluidCase fc = fluidCaseFromParameters(params);
   const TimeControl tc = timeControlFromParameters(params);
   const OutputControl oc = outputControlFromParameters(params);
   checkCase(params, options, fc, tc);
-  const int levels = int(params.getInt("refinement.levels"));
   logger().info("HFDIB-VDB {} | case {} | adaptive grid, {} levels", HFDIB_VERSION,
-                options.caseSource, levels);
-  const std::array<bool, 3> periodic{fc.periodic(0), fc.periodic(1), fc.periodic(2)};
-  const auto staticCriterion = criterionFromParameters(params, fc, false);
-  const bool restarted = !options.restartPath.empty();
-  int snapshot = 0;
-  double nextSnapshot = oc.fieldsInterval > 0 ? oc.fieldsInterval : 1e300;
-  std::unique_ptr<CompositeFluid> fluidPtr;
-  if (restarted) {
-    fluidPtr = readAdaptiveCheckpoint(options.restartPath, fc.cells, periodic, fc.voxelSize,
-                                      levels, types(fc), settingsFromCase(fc), snapshot,
-                                      nextSnapshot);
-    logger().info("restarted from {} at step {}, t = {:.6g} s", options.restartPath,
-                  fluidPtr->steps(), fluidPtr->time());
-  } else {
-    auto h = AmrHierarchy::build(fc.cells, periodic, fc.voxelSize, levels, staticCriterion);
-    fluidPtr = std::make_unique<CompositeFluid>(std::make_shared<CompositeGrid>(h, types(fc)),
-                                                settingsFromCase(fc));
-    setInitialField(*fluidPtr, fc);
-  }
-  auto hier = fluidPtr->grid().hierarchyPtr();
-  logGrid(*hier, fluidPtr->grid(), fc);
-  RunSummary summary;
-  summary.fluidCells = hier->leafCount();
-  const double vorticity = params.getReal("refinement.vorticity");
-  const long regridEvery = params.getInt("refinement.regrid_every");
-  double regridSeconds = 0;
-  int regrids = 0;
-  // Rebuilds the grid on the static criteria and the current vorticity, and moves the state.
-  auto regrid = [&]() {
-    const auto t0 = std::chrono::steady_clock::now();
-    fluidPtr = regridOnVorticity(*fluidPtr, staticCriterion, vorticity, types(fc),
-                                 settingsFromCase(fc));
-    const auto h = fluidPtr->grid().hierarchyPtr();
-    hier = h;
-    regridSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++regrids;
-    logger().debug("regrid at step {}: {} leaves", fluidPtr->steps(), h->leafCount());
-  };
+                options.caseSource, params.getInt("refinement.levels"));
+  AdaptiveStepper stepper(params, fc, options.outputDir);
+  if (tc.steadyTolerance > 0) stepper.measureSteadiness();
+  logGrid(stepper.fluid().grid().hierarchy(), stepper.fluid().grid(), fc);
   if (options.dryRun) {
     logger().info("dry run: case is valid");
+    RunSummary summary;
+    summary.fluidCells = stepper.fluid().grid().hierarchy().leafCount();
     return summary;
   }
-  const std::string& dir = options.outputDir;
-  detail::prepareRunFolder(params, options);
   if (oc.xdmf) logger().info("adaptive runs write VDB snapshots only (output.xdmf is ignored)");
-  CsvSeries series(dir + "/series.csv",
-                   {"step", "time", "dt", "cfl", "kinetic_energy", "max_divergence_h_over_U",
-                    "pressure_iterations", "momentum_iterations", "leaves"},
-                   restarted);
-  ProgressReporter progress(tc.endTime);
-  const double h = fc.voxelSize;
-  const std::string checkpointPath = dir + "/checkpoint.bin";
-  auto lastCheckpoint = std::chrono::steady_clock::now();
-  std::string lastGood = "none";
-  Vec3d m = maxSpeeds(*fluidPtr);
-  while (!(tc.maxSteps > 0 && fluidPtr->steps() >= tc.maxSteps) &&
-         tc.endTime - fluidPtr->time() > 1e-12 * std::max(1.0, tc.endTime)) {
-    if (vorticity > 0 && fluidPtr->steps() > 0 && fluidPtr->steps() % regridEvery == 0) regrid();
-    CompositeFluid& fluid = *fluidPtr;
-    const double U = detail::referenceSpeed(fc, m);
-    const double dt = timeStep(tc, fc, m, tc.endTime - fluid.time());
-    std::array<std::vector<double>, 3> before;
-    if (tc.steadyTolerance > 0) before = fluid.velocity();
-    try {
-      fluid.step(dt);
-    } catch (const SimulationError& e) {
-      throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "
-                                        "Reduce time.cfl or time.dt_fixed.",
-                                        e.what(), fluid.time(), lastGood));
-    }
-    m = maxSpeeds(fluid);
-    const double cfl = (m[0] + m[1] + m[2]) * dt / h;
-    const double div = fluid.maxDivergence() * h / U;
-    if (fluid.steps() % oc.seriesEvery == 0)
-      series.append({double(fluid.steps()), fluid.time(), dt, cfl,
-                     kineticEnergy(fluid, fc.density), div,
-                     double(fluid.lastPressureIterations()),
-                     double(fluid.lastMomentumIterations()), double(hier->leafCount())});
-    if (fluid.steps() % oc.progressEvery == 0)
-      progress.report(fluid.steps(), fluid.time(), dt, cfl, div, fluid.lastPressureIterations());
-    if (fluid.time() >= nextSnapshot - 1e-12 * nextSnapshot) {
-      lastGood = writeFields(fluid, fc, dir, snapshot);
-      nextSnapshot += oc.fieldsInterval;
-    }
-    if (oc.checkpointSeconds > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - lastCheckpoint).count() >=
-            oc.checkpointSeconds) {
-      writeAdaptiveCheckpoint(checkpointPath, fluid, snapshot, nextSnapshot);
-      lastCheckpoint = std::chrono::steady_clock::now();
-      logger().info("checkpoint written at step {} ({})", fluid.steps(), checkpointPath);
-    }
-    if (tc.steadyTolerance > 0) {  // max |du| / dt h / U^2, as the uniform solver
-      double change = 0;
-      for (int a = 0; a < 3; ++a)
-        change = std::max(change, parallelMax(before[a].size(), [&](size_t c) {
-                            return std::abs(fluid.velocity()[a][c] - before[a][c]);
-                          }));
-      if (change / dt * h / (U * U) < tc.steadyTolerance) {
-        logger().info("steady state reached at step {} (t = {:.6g} s)", fluid.steps(),
-                      fluid.time());
-        break;
-      }
-    }
-  }
-  const CompositeFluid& fluid = *fluidPtr;
-  lastGood = writeFields(fluid, fc, dir, snapshot);
-  if (oc.checkpointSeconds > 0)
-    writeAdaptiveCheckpoint(checkpointPath, fluid, snapshot, nextSnapshot);
-  summary.steps = fluid.steps();
-  summary.time = fluid.time();
-  summary.wallSeconds = progress.wallSeconds();
-  if (regrids > 0)
-    logger().info("{} regrids (every {} steps on |curl u| > {:.4g} 1/s), {:.2f} s: {:.1f} % of "
-                  "the run; {} leaves at the end",
-                  regrids, regridEvery, vorticity, regridSeconds,
-                  100 * regridSeconds / std::max(1e-9, summary.wallSeconds), hier->leafCount());
-  logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s ({:.3f} us per leaf per step); "
-                "fields in {}",
-                summary.steps, summary.time, summary.wallSeconds,
-                summary.steps ? 1e6 * summary.wallSeconds / double(summary.steps) /
-                                    double(hier->leafCount())
-                              : 0.0,
-                lastGood);
-  return summary;
+  return run::runTimeLoop(stepper, tc, oc, params, options);
 }
 
 }  // namespace hfdib

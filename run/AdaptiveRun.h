@@ -3,7 +3,7 @@
 // loop of `hfdib run` when refinement.levels > 1 (docs/ADAPTIVE.md). With one level the uniform
 // MAC solver runs as before.
 #include "engine/Parameters.h"
-#include "solvers/Simulation.h"
+#include "run/Simulation.h"
 
 namespace hfdib {
 

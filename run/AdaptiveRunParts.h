@@ -9,7 +9,7 @@
 #include "engine/Output.h"
 #include "engine/Parameters.h"
 #include "engine/RunControl.h"
-#include "solvers/Simulation.h"
+#include "run/Simulation.h"
 #include "solvers/amr/CompositeFluid.h"
 #include "solvers/fluid/FluidCase.h"
 

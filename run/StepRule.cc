@@ -1,4 +1,4 @@
-#include "solvers/RunLoop.h"
+#include "run/StepRule.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "solvers/RunOutput.h"
+#include "run/RunOutput.h"
 
 #include <fmt/format.h>
 
@@ -33,8 +33,9 @@ double referenceSpeed(const FluidCase& c, const Vec3d& m) {
   return u > 0 ? u : 1.0;
 }
 
-std::string SnapshotWriter::write(const FluidSolver& s, const std::vector<ScalarFieldRef>& extra) {
-  const std::string base = fmt::format("{}/fields_{:05d}", dir_, index_++);
+std::string SnapshotWriter::write(const FluidSolver& s, int index,
+                                  const std::vector<ScalarFieldRef>& extra) const {
+  const std::string base = fmt::format("{}/fields_{:05d}", dir_, index);
   const BlockTopology& t = s.topology();
   std::vector<double> pressure(s.pressureKinematic());
   for (auto& v : pressure) v *= s.fluidCase().density;

@@ -1,6 +1,6 @@
 #pragma once
 // The run-folder outputs shared by the fluid and the coupled runs of `hfdib run`
-// (solvers/Simulation.cc, solvers/CoupledRun.cc): the folder itself (resolved case, version,
+// (run/FluidRun.cc, run/CoupledRun.cc): the folder itself (resolved case, version,
 // log), series.csv and the field snapshots.
 #include <string>
 #include <vector>
@@ -8,7 +8,7 @@
 #include "engine/Output.h"
 #include "engine/Parameters.h"
 #include "engine/RunControl.h"
-#include "solvers/Simulation.h"
+#include "run/Simulation.h"
 #include "solvers/fluid/FluidSolver.h"
 
 namespace hfdib::detail {
@@ -25,14 +25,13 @@ double referenceSpeed(const FluidCase& c, const Vec3d& maxVel);
 class SnapshotWriter {
  public:
   SnapshotWriter(const std::string& dir, const OutputControl& oc) : dir_(dir), oc_(oc) {}
-  int& index() { return index_; }
-  /// Writes the next snapshot; returns its base path (without extension).
-  std::string write(const FluidSolver& s, const std::vector<ScalarFieldRef>& extra = {});
+  /// Writes snapshot `index`; returns its base path (without extension).
+  std::string write(const FluidSolver& s, int index,
+                    const std::vector<ScalarFieldRef>& extra = {}) const;
 
  private:
   std::string dir_;
   OutputControl oc_;
-  int index_ = 0;
 };
 
 /// series.csv: the step diagnostics plus the mean wall shear stress of every wall face, then

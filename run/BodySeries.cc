@@ -1,12 +1,13 @@
-#include "solvers/BodySeries.h"
+#include "run/BodySeries.h"
 
 namespace hfdib::detail {
 
-BodySeries::BodySeries(const std::string& path)
+BodySeries::BodySeries(const std::string& path, bool append)
     : csv_(path, {"time", "id", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx",
                   "wy", "wz", "hydro_fx", "hydro_fy", "hydro_fz", "hydro_tx", "hydro_ty",
                   "hydro_tz", "contact_fx", "contact_fy", "contact_fz", "contact_tx", "contact_ty",
-                  "contact_tz"}) {}
+                  "contact_tz"},
+           append) {}
 
 void BodySeries::append(double time, const dem::DemSystem& dem,
                         const std::vector<coupling::HydroLoad>& loads) {

@@ -12,7 +12,8 @@ namespace hfdib::detail {
 
 class BodySeries {
  public:
-  explicit BodySeries(const std::string& path);
+  /// append: continue an existing file (restart).
+  explicit BodySeries(const std::string& path, bool append = false);
   /// loads[i]: body i's hydrodynamic load (zero where loads is shorter).
   void append(double time, const dem::DemSystem& dem,
               const std::vector<coupling::HydroLoad>& loads);

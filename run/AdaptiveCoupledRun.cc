@@ -1,6 +1,6 @@
 // The coupled run on the adaptive grid (`hfdib run`, case.solver = "coupled", refinement.levels
 // > 1): set-up and checks, the grid following the bodies, the loop and its outputs.
-#include "solvers/amr/AdaptiveCoupledRun.h"
+#include "run/AdaptiveCoupledRun.h"
 
 #include <fmt/format.h>
 
@@ -8,17 +8,20 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "engine/Errors.h"
 #include "engine/Log.h"
 #include "engine/Output.h"
 #include "engine/RunControl.h"
 #include "engine/Version.h"
-#include "solvers/BodySeries.h"
-#include "solvers/CoupledRun.h"
-#include "solvers/RunLoop.h"
-#include "solvers/RunOutput.h"
-#include "solvers/amr/AdaptiveRunParts.h"
+#include "run/BodySeries.h"
+#include "run/CoupledRun.h"
+#include "run/StepRule.h"
+#include "run/RunOutput.h"
+#include "run/TimeLoop.h"
+#include "solvers/amr/AdaptiveCheckpoint.h"
+#include "run/AdaptiveRunParts.h"
 #include "solvers/amr/CompositeBodies.h"
 #include "solvers/amr/Regrid.h"
 #include "solvers/coupling/CoupledSystem.h"
@@ -187,23 +190,125 @@ bool regridDue(const Run& r) {
   return r.vorticity > 0 && r.fluid->steps() > 0 && r.fluid->steps() % r.regridEvery == 0;
 }
 
-/// One coupled step; failures name the body and the last snapshot.
-int stepChecked(Run& r, double dt, const std::string& lastGood) {
-  int sub = 0;
-  try {
-    r.bodies->applyForcing(*r.fluid);
-    r.fluid->step(dt);
-    sub = r.bodies->advance(*r.fluid, dt);
-  } catch (const SimulationError& e) {
-    throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}. "
-                                      "Reduce time.cfl, coupling.max_body_cells or time.dt_fixed.",
-                                      detail::nameBodies(e.what(), *r.dem, false),
-                                      r.fluid->time(), lastGood));
+/// The adaptive coupled kind of the one time loop (run/TimeLoop.h): the grid follows the
+/// bodies (a regrid when a surface point may have moved refinement.buffer_cells).
+class AdaptiveCoupledStepper : public run::Stepper {
+ public:
+  AdaptiveCoupledStepper(Run& r, const std::string& dir) : r_(r), dir_(dir) {
+    m_ = adaptive::maxSpeeds(*r_.fluid);
   }
-  // Its own message names the step, the body and the last snapshot.
-  detail::checkBodyStates(*r.dem, r.fc, r.fluid->steps(), r.fluid->time(), lastGood);
-  return sub;
-}
+
+  std::string kind() const override { return "adaptive_coupled"; }
+  long steps() const override { return r_.fluid->steps(); }
+  double time() const override { return r_.fluid->time(); }
+  double stepLimit(const TimeControl&) override { return stepOf(r_, m_); }
+  void beforeStep(const std::string& lastGood) override {
+    if (!regridDue(r_)) return;
+    try {
+      regrid(r_);
+    } catch (const SimulationError& e) {
+      throw SimulationError(fmt::format("{} (regrid at t = {:.6g} s); stopping. Last good "
+                                        "snapshot: {}",
+                                        detail::nameBodies(e.what(), *r_.dem, false),
+                                        r_.fluid->time(), lastGood));
+    }
+  }
+  run::StepReport step(double dt) override {
+    U_ = detail::referenceSpeed(r_.fc, m_);
+    r_.bodies->applyForcing(*r_.fluid);
+    r_.fluid->step(dt);
+    sub_ = r_.bodies->advance(*r_.fluid, dt);
+    subSteps_ += sub_;
+    const CompositeFluid& fluid = *r_.fluid;
+    leafSteps_ += double(fluid.grid().cellCount());
+    m_ = adaptive::maxSpeeds(fluid);
+    const double h = r_.fc.voxelSize;
+    cfl_ = (m_[0] + m_[1] + m_[2]) * dt / h;
+    div_ = fluid.maxDivergence() * h / U_;
+    return {cfl_, div_, fluid.lastPressureIterations(), ""};
+  }
+  std::string describe(const std::string& m) const override {
+    return detail::nameBodies(m, *r_.dem, false);
+  }
+  std::string advice() const override {
+    return "Reduce time.cfl, coupling.max_body_cells or time.dt_fixed.";
+  }
+  void check(double, const std::string& lastGood) override {
+    // Its own message names the step, the body and the last snapshot.
+    detail::checkBodyStates(*r_.dem, r_.fc, r_.fluid->steps(), r_.fluid->time(), lastGood);
+  }
+
+  std::vector<std::string> appendedFiles() const override {
+    return {"series.csv", "bodies.csv"};
+  }
+  void openOutputs(bool append) override {
+    series_ = CsvSeries(dir_ + "/series.csv",
+                        {"step", "time", "dt", "cfl", "kinetic_energy", "max_divergence_h_over_U",
+                         "pressure_iterations", "momentum_iterations", "leaves", "body_courant",
+                         "dem_substeps"},
+                        append);
+    bodies_.emplace(dir_ + "/bodies.csv", append);
+    if (append) return;
+    r_.dem->writeBodyNames(dir_);
+    bodies_->append(time(), r_.dem->system(), r_.bodies->loads());
+  }
+  void writeRow(double dt) override {
+    const CompositeFluid& fluid = *r_.fluid;
+    series_.append({double(fluid.steps()), fluid.time(), dt, cfl_,
+                    adaptive::kineticEnergy(fluid, r_.fc.density), div_,
+                    double(fluid.lastPressureIterations()),
+                    double(fluid.lastMomentumIterations()), double(fluid.grid().cellCount()),
+                    coupling::maxBodySpeed(r_.dem->system()) * dt / r_.fc.voxelSize,
+                    double(sub_)});
+    bodies_->append(fluid.time(), r_.dem->system(), r_.bodies->loads());
+  }
+  std::string writeSnapshot(int index) override {
+    const std::vector<double> solid = r_.bodies->solidFraction(r_.fluid->grid().cellCount());
+    return adaptive::writeFields(*r_.fluid, r_.fc, dir_, index, {{"solid", &solid}});
+  }
+  void save(CheckpointWriter& out) const override {
+    saveAdaptiveFluid(out, "fluid", *r_.fluid);
+    r_.dem->system().save(out, "dem");
+    r_.bodies->save(out, "coupling");
+    out.putInt("run/dem_substeps", subSteps_);
+  }
+  void restore(const CheckpointReader& in) override {
+    const FluidCase& fc = r_.fc;
+    r_.fluid = restoreAdaptiveFluid(in, "fluid", fc.cells,
+                                    {fc.periodic(0), fc.periodic(1), fc.periodic(2)},
+                                    fc.voxelSize, r_.levels, adaptive::types(fc),
+                                    adaptive::settingsFromCase(fc));
+    r_.dem->system().restore(in, "dem");
+    r_.bodies->restore(in, "coupling");
+    subSteps_ = long(in.integer("run/dem_substeps"));
+    m_ = adaptive::maxSpeeds(*r_.fluid);
+  }
+  void finish(RunSummary& summary) override {
+    summary.fluidCells = r_.fluid->grid().cellCount();
+    std::string per;
+    for (size_t n : r_.fluid->grid().hierarchy().leavesPerLevel()) per += fmt::format(" {}", n);
+    const long steps = summary.steps;
+    logger().info("adaptive coupling: {} regrids, {:.2f} s ({:.1f} % of the run); {:.0f} leaves "
+                  "on average, {} at the end (per level, finest first:{}); {} DEM sub-steps",
+                  r_.regrids, r_.regridSeconds,
+                  100 * r_.regridSeconds / std::max(1e-9, summary.wallSeconds),
+                  steps ? leafSteps_ / double(steps) : 0.0, r_.fluid->grid().cellCount(), per,
+                  subSteps_);
+    logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s; bodies in {}/bodies.csv, fields "
+                  "in {}",
+                  summary.steps, summary.time, summary.wallSeconds, dir_, summary.lastSnapshot);
+  }
+
+ private:
+  Run& r_;
+  std::string dir_;
+  CsvSeries series_;
+  std::optional<detail::BodySeries> bodies_;
+  Vec3d m_{0, 0, 0};
+  double U_ = 1, cfl_ = 0, div_ = 0, leafSteps_ = 0;
+  int sub_ = 0;
+  long subSteps_ = 0;
+};
 
 void logSetup(const ParameterSet& p, const Run& r) {
   adaptive::logGrid(r.fluid->grid().hierarchy(), r.fluid->grid(), r.fc);
@@ -213,88 +318,6 @@ void logSetup(const ParameterSet& p, const Run& r) {
                 r.band, r.buffer, r.bodies->minRelaxationTime(r.fc.viscosity));
   if (r.oc.xdmf) logger().info("adaptive runs write VDB snapshots only (output.xdmf is ignored)");
   if (r.tc.steadyTolerance > 0) logger().warn("time.steady_tolerance is not used in coupled runs");
-}
-
-RunSummary loop(Run& r, const RunOptions& options) {
-  const std::string& dir = options.outputDir;
-  const dem::DemSystem& dem = r.dem->system();
-  CsvSeries series(dir + "/series.csv",
-                   {"step", "time", "dt", "cfl", "kinetic_energy", "max_divergence_h_over_U",
-                    "pressure_iterations", "momentum_iterations", "leaves", "body_courant",
-                    "dem_substeps"});
-  detail::BodySeries bodies(dir + "/bodies.csv");
-  r.dem->writeBodyNames(dir);
-  bodies.append(r.fluid->time(), dem, r.bodies->loads());
-  ProgressReporter progress(r.tc.endTime);
-  int snapshot = 0;
-  std::string lastGood = "none";
-  auto snap = [&] {
-    const std::vector<double> solid = r.bodies->solidFraction(r.fluid->grid().cellCount());
-    lastGood = adaptive::writeFields(*r.fluid, r.fc, dir, snapshot, {{"solid", &solid}});
-  };
-  const double h = r.fc.voxelSize;
-  double nextSnapshot = r.oc.fieldsInterval > 0 ? r.oc.fieldsInterval : 1e300;
-  double leafSteps = 0;
-  long subSteps = 0;
-  bool rowWritten = true, snapped = false;
-  Vec3d m = adaptive::maxSpeeds(*r.fluid);
-  while (!(r.tc.maxSteps > 0 && r.fluid->steps() >= r.tc.maxSteps) &&
-         r.tc.endTime - r.fluid->time() > 1e-12 * std::max(1.0, r.tc.endTime)) {
-    if (regridDue(r)) {
-      try {
-        regrid(r);
-      } catch (const SimulationError& e) {
-        throw SimulationError(fmt::format("{} (regrid at t = {:.6g} s); stopping. Last good "
-                                          "snapshot: {}",
-                                          detail::nameBodies(e.what(), *r.dem, false),
-                                          r.fluid->time(), lastGood));
-      }
-    }
-    const double dt = stepOf(r, m);
-    const double U = detail::referenceSpeed(r.fc, m);
-    const int sub = stepChecked(r, dt, lastGood);
-    subSteps += sub;
-    const CompositeFluid& fluid = *r.fluid;
-    leafSteps += double(fluid.grid().cellCount());
-    m = adaptive::maxSpeeds(fluid);
-    const double cfl = (m[0] + m[1] + m[2]) * dt / h;
-    const double div = fluid.maxDivergence() * h / U;
-    rowWritten = fluid.steps() % r.oc.seriesEvery == 0;
-    if (rowWritten) {
-      series.append({double(fluid.steps()), fluid.time(), dt, cfl,
-                     adaptive::kineticEnergy(fluid, r.fc.density), div,
-                     double(fluid.lastPressureIterations()),
-                     double(fluid.lastMomentumIterations()), double(fluid.grid().cellCount()),
-                     coupling::maxBodySpeed(r.dem->system()) * dt / h, double(sub)});
-      bodies.append(fluid.time(), dem, r.bodies->loads());
-    }
-    if (fluid.steps() % r.oc.progressEvery == 0)
-      progress.report(fluid.steps(), fluid.time(), dt, cfl, div, fluid.lastPressureIterations());
-    snapped = fluid.time() >= nextSnapshot - 1e-12 * nextSnapshot;
-    if (snapped) {
-      snap();
-      nextSnapshot += r.oc.fieldsInterval;
-    }
-  }
-  if (!rowWritten) bodies.append(r.fluid->time(), dem, r.bodies->loads());
-  if (!snapped) snap();
-  RunSummary summary;
-  summary.steps = r.fluid->steps();
-  summary.time = r.fluid->time();
-  summary.wallSeconds = progress.wallSeconds();
-  summary.fluidCells = r.fluid->grid().cellCount();
-  std::string per;
-  for (size_t n : r.fluid->grid().hierarchy().leavesPerLevel()) per += fmt::format(" {}", n);
-  logger().info("adaptive coupling: {} regrids, {:.2f} s ({:.1f} % of the run); {:.0f} leaves "
-                "on average, {} at the end (per level, finest first:{}); {} DEM sub-steps",
-                r.regrids, r.regridSeconds,
-                100 * r.regridSeconds / std::max(1e-9, summary.wallSeconds),
-                summary.steps ? leafSteps / double(summary.steps) : 0.0,
-                r.fluid->grid().cellCount(), per, subSteps);
-  logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s; bodies in {}/bodies.csv, fields "
-                "in {}",
-                summary.steps, summary.time, summary.wallSeconds, dir, lastGood);
-  return summary;
 }
 
 }  // namespace
@@ -312,8 +335,8 @@ RunSummary runAdaptiveCoupledCase(const ParameterSet& params, const RunOptions& 
     summary.fluidCells = r.fluid->grid().cellCount();
     return summary;
   }
-  detail::prepareRunFolder(params, options);
-  return loop(r, options);
+  AdaptiveCoupledStepper stepper(r, options.outputDir);
+  return run::runTimeLoop(stepper, r.tc, r.oc, params, options);
 }
 
 }  // namespace hfdib

@@ -1,6 +1,6 @@
 // The coupled run behind `hfdib run` (case.solver = "coupled"): set-up and checks, the time
 // step, the loop and its outputs (series.csv, bodies.csv, body_names.csv, fields_NNNNN.*).
-#include "solvers/CoupledRun.h"
+#include "run/CoupledRun.h"
 
 #include <fmt/format.h>
 
@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <regex>
 
 #include "engine/Errors.h"
@@ -15,9 +16,10 @@
 #include "engine/Output.h"
 #include "engine/RunControl.h"
 #include "engine/Version.h"
-#include "solvers/RunLoop.h"
-#include "solvers/BodySeries.h"
-#include "solvers/RunOutput.h"
+#include "run/BodySeries.h"
+#include "run/RunOutput.h"
+#include "run/StepRule.h"
+#include "run/TimeLoop.h"
 #include "solvers/coupling/CoupledSystem.h"
 #include "solvers/dem/DemCase.h"
 #include "solvers/fluid/FluidSolver.h"
@@ -463,100 +465,113 @@ std::vector<double> solidFraction(const coupling::ImmersedBoundary& ib, const Bl
   return solid;
 }
 
-/// One coupled step; failures name the step, the body or field and the last snapshot.
-int stepChecked(CoupledRun& r, double dt, const std::string& lastGood) {
-  FluidSolver& fluid = *r.fluid;
-  int subSteps = 0;
-  try {
-    subSteps = r.coupled->step(dt);
-  } catch (const SimulationError& e) {
-    // The coupling's message carries the advice (CoupledSystem::step).
-    throw SimulationError(fmt::format("{} (t = {:.6g} s); stopping. Last good snapshot: {}.",
-                                      detail::nameBodies(e.what(), *r.dem, false), fluid.time(),
-                                      lastGood));
+/// The coupled kind of the one time loop (run/TimeLoop.h); the rheometer adds its hooks.
+class CoupledStepper : public run::Stepper {
+ public:
+  CoupledStepper(CoupledRun& r, const CoupledRunHooks& hooks, const std::string& dir)
+      : r_(r), hooks_(hooks), dir_(dir), snapshots_(dir, r.oc) {
+    maxVel_ = r_.fluid->maxVelocity();
   }
-  std::string badField;
-  if (!fluid.finite(&badField))
-    throw SimulationError(fmt::format(
-        "step {} (t = {:.6g} s): field '{}' became NaN/Inf; stopping. Last good snapshot: {}. "
-        "Reduce time.cfl, coupling.max_body_cells or time.dt_fixed.",
-        fluid.stepCount(), fluid.time(), badField, lastGood));
-  checkBlowUp(fluid, dt, lastGood);
-  detail::checkBodyStates(*r.dem, r.fc, fluid.stepCount(), fluid.time(), lastGood);
-  return subSteps;
-}
 
-RunSummary runLoop(CoupledRun& r, const RunOptions& options, const CoupledRunHooks& hooks) {
-  const std::string& dir = options.outputDir;
-  FluidSolver& fluid = *r.fluid;
-  const dem::DemSystem& dem = r.dem->system();
-  const TimeControl& tc = r.tc;
-  detail::SeriesWriter series(dir + "/series.csv", r.fc, false, {"body_courant", "dem_substeps"});
-  detail::SnapshotWriter snapshots(dir, r.oc);
-  detail::BodySeries bodies(dir + "/bodies.csv");
-  r.dem->writeBodyNames(dir);
-  bodies.append(fluid.time(), dem, r.coupled->hydroLoads());
-  ProgressReporter progress(tc.endTime);
-  std::string lastGood = "none";
-  auto snapshot = [&] {
-    const std::vector<double> solid = solidFraction(r.coupled->immersedBoundary(), fluid.topology());
-    lastGood = snapshots.write(fluid, {{"solid", &solid}});
+  std::string kind() const override { return hooks_.kind.empty() ? "coupled" : hooks_.kind; }
+  long steps() const override { return r_.fluid->stepCount(); }
+  double time() const override { return r_.fluid->time(); }
+  double stepLimit(const TimeControl&) override { return coupledTimeStep(r_, maxVel_); }
+  run::StepReport step(double dt) override {
+    FluidSolver& fluid = *r_.fluid;
+    cfl_ = fluid.cflNumber(dt, maxVel_);
+    sub_ = r_.coupled->step(dt);
+    subSteps_ += sub_;
+    if (hooks_.step) hooks_.step(fluid, *r_.coupled, dt);
+    maxVel_ = fluid.maxVelocity();
+    U_ = detail::referenceSpeed(r_.fc, maxVel_);
+    const StepStats& st = fluid.lastStep();
+    return {cfl_, st.maxDivergence * r_.fc.voxelSize / U_, st.pressureIterations, ""};
+  }
+  // The coupling's message carries the advice (CoupledSystem::step).
+  std::string describe(const std::string& m) const override {
+    return detail::nameBodies(m, *r_.dem, false);
+  }
+  std::string advice() const override { return ""; }
+  void check(double dt, const std::string& lastGood) override {
+    FluidSolver& fluid = *r_.fluid;
+    std::string badField;
+    if (!fluid.finite(&badField))
+      throw SimulationError(fmt::format(
+          "step {} (t = {:.6g} s): field '{}' became NaN/Inf; stopping. Last good snapshot: {}. "
+          "Reduce time.cfl, coupling.max_body_cells or time.dt_fixed.",
+          fluid.stepCount(), fluid.time(), badField, lastGood));
+    checkBlowUp(fluid, dt, lastGood);
+    detail::checkBodyStates(*r_.dem, r_.fc, fluid.stepCount(), fluid.time(), lastGood);
+  }
+
+  std::vector<std::string> appendedFiles() const override {
+    return {"series.csv", "bodies.csv"};
+  }
+  void openOutputs(bool append) override {
+    series_.emplace(dir_ + "/series.csv", r_.fc, append,
+                    std::vector<std::string>{"body_courant", "dem_substeps"});
+    bodies_.emplace(dir_ + "/bodies.csv", append);
+    if (append) return;
+    r_.dem->writeBodyNames(dir_);
+    bodies_->append(time(), r_.dem->system(), r_.coupled->hydroLoads());
+  }
+  void writeRow(double dt) override {
+    series_->append(*r_.fluid, dt, cfl_, U_, {r_.coupled->bodyCourant(dt), double(sub_)});
+    bodies_->append(time(), r_.dem->system(), r_.coupled->hydroLoads());
+  }
+  std::string writeSnapshot(int index) override {
+    const std::vector<double> solid =
+        solidFraction(r_.coupled->immersedBoundary(), r_.fluid->topology());
+    const std::string path = snapshots_.write(*r_.fluid, index, {{"solid", &solid}});
     double volume = 0;
     for (double s : solid) volume += s;
-    logger().debug("snapshot {}: solid volume on the grid {:.5g} m^3", lastGood,
-                   volume * std::pow(r.fc.voxelSize, 3));
-  };
-  double nextSnapshot = r.oc.fieldsInterval > 0 ? r.oc.fieldsInterval : 1e300;
-  long subSteps = 0;
-  bool rowWritten = true, snapped = false;
-  Vec3d maxVel = fluid.maxVelocity();
-  while (!(tc.maxSteps > 0 && fluid.stepCount() >= tc.maxSteps) &&
-         tc.endTime - fluid.time() > 1e-12 * std::max(1.0, tc.endTime)) {
-    const double dt = coupledTimeStep(r, maxVel);
-    const double cfl = fluid.cflNumber(dt, maxVel);
-    const int sub = stepChecked(r, dt, lastGood);
-    subSteps += sub;
-    if (hooks.step) hooks.step(fluid, *r.coupled, dt);
-    maxVel = fluid.maxVelocity();
-    const double U = detail::referenceSpeed(r.fc, maxVel);
-    const StepStats& st = fluid.lastStep();
-    rowWritten = fluid.stepCount() % r.oc.seriesEvery == 0;
-    if (rowWritten) {
-      series.append(fluid, dt, cfl, U, {r.coupled->bodyCourant(dt), double(sub)});
-      bodies.append(fluid.time(), dem, r.coupled->hydroLoads());
-    }
-    if (fluid.stepCount() % r.oc.progressEvery == 0)
-      progress.report(fluid.stepCount(), fluid.time(), dt, cfl,
-                      st.maxDivergence * r.fc.voxelSize / U, st.pressureIterations);
-    snapped = fluid.time() >= nextSnapshot - 1e-12 * nextSnapshot;
-    if (snapped) {
-      snapshot();
-      nextSnapshot += r.oc.fieldsInterval;
-    }
+    logger().debug("snapshot {}: solid volume on the grid {:.5g} m^3", path,
+                   volume * std::pow(r_.fc.voxelSize, 3));
+    return path;
   }
-  if (!rowWritten) bodies.append(fluid.time(), dem, r.coupled->hydroLoads());
-  if (!snapped) snapshot();  // the final state
-  if (hooks.finish) hooks.finish(dir);
-  RunSummary summary;
-  summary.steps = fluid.stepCount();
-  summary.time = fluid.time();
-  summary.wallSeconds = progress.wallSeconds();
-  summary.fluidCells = fluid.topology().fluidCount();
-  const coupling::CoupledTimings& ct = r.coupled->timings();
-  logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s (indicator {:.2f} s, DEM {:.2f} s in "
-                "{} sub-steps); bodies in {}/bodies.csv, fields in {}",
-                summary.steps, summary.time, summary.wallSeconds, ct.indicatorSeconds,
-                ct.demSeconds, subSteps, dir, lastGood);
-  return summary;
-}
+  void save(CheckpointWriter& out) const override {
+    r_.fluid->save(out, "fluid");
+    r_.dem->system().save(out, "dem");
+    r_.coupled->save(out, "coupling");
+    out.putInt("run/dem_substeps", subSteps_);
+    if (hooks_.save) hooks_.save(out);
+  }
+  void restore(const CheckpointReader& in) override {
+    r_.fluid->restore(in, "fluid");
+    r_.dem->system().restore(in, "dem");
+    r_.coupled->restore(in, "coupling");
+    subSteps_ = long(in.integer("run/dem_substeps"));
+    if (hooks_.restore) hooks_.restore(in);
+    maxVel_ = r_.fluid->maxVelocity();
+  }
+  void finish(RunSummary& summary) override {
+    if (hooks_.finish) hooks_.finish(dir_);
+    summary.fluidCells = r_.fluid->topology().fluidCount();
+    const coupling::CoupledTimings& ct = r_.coupled->timings();
+    logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s (indicator {:.2f} s, DEM {:.2f} s "
+                  "in {} sub-steps); bodies in {}/bodies.csv, fields in {}",
+                  summary.steps, summary.time, summary.wallSeconds, ct.indicatorSeconds,
+                  ct.demSeconds, subSteps_, dir_, summary.lastSnapshot);
+  }
+
+ private:
+  CoupledRun& r_;
+  const CoupledRunHooks& hooks_;
+  std::string dir_;
+  detail::SnapshotWriter snapshots_;
+  std::optional<detail::SeriesWriter> series_;
+  std::optional<detail::BodySeries> bodies_;
+  Vec3d maxVel_{0, 0, 0};
+  double cfl_ = 0, U_ = 1;
+  int sub_ = 0;
+  long subSteps_ = 0;
+};
 
 }  // namespace
 
 RunSummary runCoupledCase(const ParameterSet& params, const RunOptions& options,
                           const CoupledRunHooks& hooks) {
-  if (!options.restartPath.empty())
-    throw InputError("--restart: coupled cases (case.solver = \"coupled\") have no checkpoints "
-                     "yet");
   logger().info("HFDIB-VDB {} | case {}", HFDIB_VERSION, options.caseSource);
   CoupledRun r = buildCoupledRun(params, options, hooks);
   if (hooks.start) hooks.start(*r.fluid, r.dem->system());
@@ -573,8 +588,8 @@ RunSummary runCoupledCase(const ParameterSet& params, const RunOptions& options,
     summary.fluidCells = r.fluid->topology().fluidCount();
     return summary;
   }
-  detail::prepareRunFolder(params, options);
-  return runLoop(r, options, hooks);
+  CoupledStepper stepper(r, hooks, options.outputDir);
+  return run::runTimeLoop(stepper, r.tc, r.oc, params, options);
 }
 
 }  // namespace hfdib
