@@ -16,21 +16,32 @@ void commitFile(const std::string& tmpPath, const std::string& path) {
   if (ec) throw IoError(fmt::format("cannot rename '{}' to '{}': {}", tmpPath, path, ec.message()));
 }
 
+PendingFile::~PendingFile() {
+  if (committed_) return;
+  std::error_code ec;  // an error on the way: nothing half-written stays behind
+  std::filesystem::remove(tmp_, ec);
+}
+
+void PendingFile::commit() {
+  commitFile(tmp_, path_);
+  committed_ = true;
+}
+
 void writeFileAtomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
+  PendingFile file(path);
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError(fmt::format("cannot write '{}'", tmp));
+    std::ofstream out(file.tmp(), std::ios::binary | std::ios::trunc);
+    if (!out) throw IoError(fmt::format("cannot write '{}'", path));
     out << content;
     out.flush();
-    if (!out) throw IoError(fmt::format("error while writing '{}'", tmp));
+    if (!out) throw IoError(fmt::format("error while writing '{}' (disk full?)", path));
   }
-  commitFile(tmp, path);
+  file.commit();
 }
 
 CsvSeries::CsvSeries(const std::string& path, const std::vector<std::string>& columns,
                      bool append)
-    : columns_(columns.size()) {
+    : columns_(columns.size()), path_(path) {
   const bool continuing = append && std::filesystem::exists(path);
   out_.open(path, continuing ? std::ios::app : std::ios::trunc);
   if (!out_) throw IoError(fmt::format("cannot write '{}'", path));
@@ -45,6 +56,7 @@ void CsvSeries::append(const std::vector<double>& row) {
   for (size_t i = 0; i < row.size(); ++i) out_ << (i ? "," : "") << row[i];
   out_ << '\n';
   out_.flush();
+  if (!out_) throw IoError(fmt::format("error while writing '{}' (disk full?)", path_));
 }
 
 }  // namespace hfdib

@@ -4,6 +4,7 @@
 #include <array>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/Topology.h"
@@ -14,6 +15,23 @@ namespace hfdib {
 void writeFileAtomic(const std::string& path, const std::string& content);
 /// Renames a finished temporary file onto its final name. Throws IoError.
 void commitFile(const std::string& tmpPath, const std::string& path);
+
+/// A file written as path.tmp and renamed onto path by commit(); destroyed uncommitted (an error
+/// on the way), the temporary file is removed: a crash or a full disk leaves the previous file
+/// whole and nothing half-written.
+class PendingFile {
+ public:
+  explicit PendingFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {}
+  ~PendingFile();
+  PendingFile(const PendingFile&) = delete;
+  PendingFile& operator=(const PendingFile&) = delete;
+  const std::string& tmp() const { return tmp_; }
+  void commit();
+
+ private:
+  std::string path_, tmp_;
+  bool committed_ = false;
+};
 
 /// Appends rows to a CSV file; the header is written when the file is created.
 class CsvSeries {
@@ -27,6 +45,7 @@ class CsvSeries {
  private:
   std::ofstream out_;
   size_t columns_ = 0;
+  std::string path_;
 };
 
 /// A cell-centred scalar field on a topology (one value per allocated cell).

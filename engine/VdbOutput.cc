@@ -68,15 +68,15 @@ void writeVdb(const std::string& path, const BlockTopology& topo,
 
 void writeVdbFileAtomic(const std::string& path, const openvdb::GridPtrVec& grids,
                         const openvdb::MetaMap& meta, const std::string& what) {
-  const std::string tmp = path + ".tmp";
+  PendingFile pending(path);
   try {
-    openvdb::io::File file(tmp);
+    openvdb::io::File file(pending.tmp());
     file.write(grids, meta);
     file.close();
   } catch (const openvdb::Exception& e) {
     throw IoError(fmt::format("cannot write {} '{}': {}", what, path, e.what()));
   }
-  commitFile(tmp, path);
+  pending.commit();
 }
 
 }  // namespace hfdib

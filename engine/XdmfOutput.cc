@@ -13,7 +13,7 @@ namespace hfdib {
 namespace {
 
 void writeDataset(hid_t file, const std::string& name, const std::array<int, 3>& n,
-                  const std::vector<float>& data, int components) {
+                  const std::vector<float>& data, int components, const std::string& path) {
   hsize_t dims[4] = {hsize_t(n[2]), hsize_t(n[1]), hsize_t(n[0]), hsize_t(components)};
   hid_t space = H5Screate_simple(components > 1 ? 4 : 3, dims, nullptr);
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
@@ -21,10 +21,12 @@ void writeDataset(hid_t file, const std::string& name, const std::array<int, 3>&
   hid_t set = H5Dcreate2(file, name.c_str(), H5T_NATIVE_FLOAT, space, H5P_DEFAULT, dcpl,
                          H5P_DEFAULT);
   H5Pclose(dcpl);
-  herr_t status = H5Dwrite(set, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-  H5Dclose(set);
+  herr_t status =
+      set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  if (set >= 0) H5Dclose(set);
   H5Sclose(space);
-  if (status < 0) throw IoError("HDF5: cannot write dataset " + name);
+  if (status < 0)
+    throw IoError(fmt::format("cannot write dataset '{}' into '{}' (disk full?)", name, path));
 }
 
 }  // namespace
@@ -36,11 +38,17 @@ void writeXdmf(const std::string& basePath, const BlockTopology& topo, double ti
   const auto n = topo.cells();
   const size_t cells = size_t(n[0]) * n[1] * n[2];
   const std::string h5 = basePath + ".h5";
-  const std::string h5tmp = h5 + ".tmp";
+  PendingFile pending(h5);
   const std::string h5name = std::filesystem::path(h5).filename().string();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  hid_t file = H5Fcreate(h5tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw IoError(fmt::format("cannot create HDF5 file '{}'", h5tmp));
+  hid_t file = H5Fcreate(pending.tmp().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file < 0) throw IoError(fmt::format("cannot create HDF5 file '{}' (disk full?)", h5));
+  struct Closer {  // closes the file on every way out
+    hid_t& id;
+    ~Closer() {
+      if (id >= 0) H5Fclose(id);
+    }
+  } closer{file};
   const float nan = std::numeric_limits<float>::quiet_NaN();
   auto gather = [&](const std::vector<double>& v, std::vector<float>& out, int comps, int comp) {
     for (int k = 0; k < n[2]; ++k)
@@ -56,7 +64,7 @@ void writeXdmf(const std::string& basePath, const BlockTopology& topo, double ti
   for (const auto& s : scalars) {
     std::vector<float> buf(cells);
     gather(*s.values, buf, 1, 0);
-    writeDataset(file, s.name, n, buf, 1);
+    writeDataset(file, s.name, n, buf, 1, h5);
     attrs += fmt::format(
         "      <Attribute Name=\"{0}\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
         "        <DataItem Dimensions=\"{1}\" NumberType=\"Float\" Precision=\"4\" "
@@ -66,15 +74,17 @@ void writeXdmf(const std::string& basePath, const BlockTopology& topo, double ti
   for (const auto& [name, comps] : vectors) {
     std::vector<float> buf(cells * 3);
     for (int a = 0; a < 3; ++a) gather(*comps[a], buf, 3, a);
-    writeDataset(file, name, n, buf, 3);
+    writeDataset(file, name, n, buf, 3, h5);
     attrs += fmt::format(
         "      <Attribute Name=\"{0}\" AttributeType=\"Vector\" Center=\"Cell\">\n"
         "        <DataItem Dimensions=\"{1} 3\" NumberType=\"Float\" Precision=\"4\" "
         "Format=\"HDF\">{2}:/{0}</DataItem>\n      </Attribute>\n",
         name, dimText, h5name);
   }
-  H5Fclose(file);
-  commitFile(h5tmp, h5);
+  const herr_t closed = H5Fclose(file);
+  file = -1;
+  if (closed < 0) throw IoError(fmt::format("error while writing '{}' (disk full?)", h5));
+  pending.commit();
   const double h = topo.voxelSize();
   const std::string xmf = fmt::format(
       "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"

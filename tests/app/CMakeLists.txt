@@ -261,3 +261,12 @@ hfdib_app_test(restart_other_kind 2 "was written by a 'fluid' run .*this case is
 set_tests_properties(app_restart_other_kind PROPERTIES DEPENDS app_restart_bitwise_fluid)
 hfdib_app_test(restart_not_a_checkpoint 2 "is not an HFDIB-VDB checkpoint" run ${CASES}/tiny_cavity.toml -o @OUT@ --restart ${CASES}/tiny_cavity.toml)
 hfdib_app_test(restart_no_checkpoint 2 "--restart: no checkpoint \\(checkpoint_NNNNNNNN.h5\\) in" run ${CASES}/tiny_cavity.toml -o @OUT@ --restart ${CASES})
+# Faults: SIGTERM (exit 5, checkpoint, a restart ends bit for bit as a run that never stopped),
+# SIGKILL while checkpointing every step (the latest checkpoint is whole), a full disk (exit 4
+# naming the file, no temporary file left; skipped where a tmpfs cannot be mounted).
+foreach(mode term kill full)
+  add_test(NAME app_fault_${mode} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_faults.sh ${HFDIB_BIN}
+    ${OUT} ${CASES}/tiny_cavity.toml ${mode})
+  set_tests_properties(app_fault_${mode} PROPERTIES LABELS app TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "PASS: " SKIP_RETURN_CODE 77)
+endforeach()
