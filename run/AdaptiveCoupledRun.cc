@@ -44,7 +44,7 @@ struct Run {
   bool refineBodies = true;
   double vorticity = 0;
   long regridEvery = 10;
-  double maxBodyCells = 0.5, relaxationFraction = 0.25, diffusionMax = detail::kCouplingDiffusionDefault;
+  CouplingParameters cc;
   double maxAcceleration = 0;  ///< largest buoyancy-reduced gravity of a free body, m/s^2
   std::unique_ptr<dem::DemCase> dem;
   std::unique_ptr<CompositeBodies> bodies;
@@ -60,13 +60,13 @@ std::string at(const ParameterSet& p, const std::string& key) {
 }
 
 /// What the adaptive coupling does not have, refused by key.
-void refuseUnsupported(const ParameterSet& p, const FluidCase& fc) {
-  if (p.getString("coupling.body_update") != "explicit")
+void refuseUnsupported(const ParameterSet& p, const CouplingParameters& cc) {
+  if (cc.implicitUpdate)
     throw InputError(fmt::format("{}coupling.body_update = \"{}\": the adaptive grid "
                                  "(refinement.levels > 1) has the explicit update only",
                                  at(p, "coupling.body_update"),
                                  p.getString("coupling.body_update")));
-  if (p.getBool("coupling.lubrication"))
+  if (cc.lubrication)
     throw InputError(fmt::format("{}coupling.lubrication = true: the adaptive grid "
                                  "(refinement.levels > 1) has no sub-grid lubrication yet",
                                  at(p, "coupling.lubrication")));
@@ -96,7 +96,8 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
   r.tc = timeControlFromParameters(p);
   r.oc = outputControlFromParameters(p);
   adaptive::checkCase(p, options, r.fc, r.tc);
-  refuseUnsupported(p, r.fc);
+  r.cc = couplingParameters(p);
+  refuseUnsupported(p, r.cc);
   detail::checkNoFluidGravity(p, r.fc);
   r.levels = int(p.getInt("refinement.levels"));
   r.band = p.getReal("refinement.band_cells");
@@ -104,9 +105,6 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
   r.refineBodies = p.getBool("refinement.bodies");
   r.vorticity = p.getReal("refinement.vorticity");
   r.regridEvery = p.getInt("refinement.regrid_every");
-  r.maxBodyCells = p.getReal("coupling.max_body_cells");
-  r.relaxationFraction = p.getReal("coupling.relaxation_fraction");
-  r.diffusionMax = p.getReal("coupling.diffusion_max");
   if (r.tc.dtFixed > 0) detail::checkFixedStepDiffusion(p, r.fc, r.tc.dtFixed);
   // The level sets reach past the refined band: band + buffer + 3 cells, so that the distance
   // bound (half width less one level-set voxel, h / 2) exceeds band + buffer + sqrt(3) h, the
@@ -118,16 +116,16 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
   detail::checkCoupledGeometry(p, r.fc, *r.dem);
   try {
     r.bodies = std::make_unique<CompositeBodies>(r.dem->system(), r.fc.density,
-                                                 p.getReal("coupling.virtual_mass"));
+                                                 r.cc.virtualMass);
   } catch (const InputError& e) {
     throw InputError(detail::nameBodies(e.what(), *r.dem, true));
   }
-  if (r.relaxationFraction > r.bodies->maxStepOverRelaxation())
+  if (r.cc.relaxationFraction > r.bodies->maxStepOverRelaxation())
     throw InputError(fmt::format(
         "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "
         "times of the explicit coupling with coupling.virtual_mass = {}",
-        at(p, "coupling.relaxation_fraction"), r.relaxationFraction,
-        r.bodies->maxStepOverRelaxation(), p.getReal("coupling.virtual_mass")));
+        at(p, "coupling.relaxation_fraction"), r.cc.relaxationFraction,
+        r.bodies->maxStepOverRelaxation(), r.cc.virtualMass));
   const double h = r.fc.voxelSize;
   r.bodies->setBox({r.fc.cells[0] * h, r.fc.cells[1] * h, r.fc.cells[2] * h},
                    {r.fc.periodic(0), r.fc.periodic(1), r.fc.periodic(2)});
@@ -154,7 +152,7 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
 double stepOf(const Run& r, const Vec3d& m) {
   const double left = r.tc.endTime - r.fluid->time();
   const double dt = adaptive::timeStep(r.tc, r.fc, m, left);
-  const double tau = r.bodies->minRelaxationTime(r.fc.viscosity);
+  const double tau = r.bodies->minRelaxationTime(r.fc.kinematicViscosity);
   if (r.tc.dtFixed > 0) {
     if (r.tc.dtFixed > r.bodies->maxStepOverRelaxation() * tau)
       throw InputError(fmt::format(
@@ -165,9 +163,9 @@ double stepOf(const Run& r, const Vec3d& m) {
     return dt;
   }
   const double travel = detail::travelLimitedStep(coupling::maxBodySpeed(r.dem->system()),
-                                                  r.maxAcceleration, r.maxBodyCells * r.fc.voxelSize);
-  return stepBeforeEnd(std::min({dt, travel, r.relaxationFraction * tau,
-                                 detail::diffusionLimitedStep(r.fc, r.diffusionMax)}),
+                                                  r.maxAcceleration, r.cc.maxBodyCells * r.fc.voxelSize);
+  return stepBeforeEnd(std::min({dt, travel, r.cc.relaxationFraction * tau,
+                                 detail::diffusionLimitedStep(r.fc, r.cc.diffusionMax)}),
                        left);
 }
 
@@ -315,7 +313,7 @@ void logSetup(const ParameterSet& p, const Run& r) {
   r.dem->logSetup();
   logger().info("adaptive coupling: band {} + buffer {} finest cells around the bodies; "
                 "shortest rotational relaxation time {:.4g} s",
-                r.band, r.buffer, r.bodies->minRelaxationTime(r.fc.viscosity));
+                r.band, r.buffer, r.bodies->minRelaxationTime(r.fc.kinematicViscosity));
   if (r.oc.xdmf) logger().info("adaptive runs write VDB snapshots only (output.xdmf is ignored)");
   if (r.tc.steadyTolerance > 0) logger().warn("time.steady_tolerance is not used in coupled runs");
 }

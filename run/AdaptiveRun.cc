@@ -17,7 +17,7 @@
 #include "run/AdaptiveRunParts.h"
 #include "solvers/amr/CompositeFluid.h"
 #include "solvers/amr/Regrid.h"
-#include "solvers/fluid/ParallelOps.h"
+#include "engine/ParallelOps.h"
 
 namespace hfdib {
 
@@ -103,7 +103,7 @@ std::array<BoundaryType, 6> types(const FluidCase& fc) {
 CompositeFluidSettings settingsFromCase(const FluidCase& fc) {
   CompositeFluidSettings s;
   s.faces = fc.faces;
-  s.viscosity = fc.viscosity;
+  s.viscosity = fc.kinematicViscosity;
   s.bodyForce = fc.bodyForce;
   s.advection = fc.advection;
   s.pressureTolerance = fc.pressureTolerance;
@@ -142,7 +142,7 @@ double timeStep(const TimeControl& tc, const FluidCase& fc, const Vec3d& m, doub
       speed = std::max(speed, std::abs(f.velocity[0]) + std::abs(f.velocity[1]) +
                                   std::abs(f.velocity[2]));
     dt = speed > 0 ? tc.cfl * fc.voxelSize / speed : tc.dtMax;
-    dt = std::min(dt, tc.diffusionMax * fc.voxelSize * fc.voxelSize / fc.viscosity);
+    dt = std::min(dt, tc.diffusionMax * fc.voxelSize * fc.voxelSize / fc.kinematicViscosity);
   }
   dt = std::min({dt, tc.dtMax, timeLeft});
   if (!std::isfinite(dt) || dt <= 0)

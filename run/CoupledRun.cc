@@ -115,14 +115,37 @@ void declareCoupledParameters(ParameterSet& p) {
                 "two surfaces frees more of the gap than at a wall.");
 }
 
-dem::LubricationOptions lubricationOptions(const ParameterSet& p, double viscosity,
-                                           double voxelSize) {
-  dem::LubricationOptions o{viscosity, p.getReal("coupling.lubrication_cutoff") * voxelSize,
-                            p.getReal("coupling.lubrication_min_gap"),
-                            p.getBool("coupling.lubrication_tangential"),
-                            p.getReal("coupling.lubrication_tangential_cutoff") * voxelSize};
-  o.pairTangentialCutoff = p.getReal("coupling.lubrication_tangential_cutoff_pair") * voxelSize;
+CouplingParameters couplingParameters(const ParameterSet& p) {
+  CouplingParameters c;
+  c.maxBodyCells = p.getReal("coupling.max_body_cells");
+  c.relaxationFraction = p.getReal("coupling.relaxation_fraction");
+  c.diffusionMax = p.getReal("coupling.diffusion_max");
+  c.virtualMass = p.getReal("coupling.virtual_mass");
+  c.implicitUpdate = p.getString("coupling.body_update") == "implicit";
+  c.staticCellsInactive = p.getBool("coupling.static_cells_inactive");
+  c.gapFreeCells = p.getReal("coupling.gap_free_cells");
+  c.gapFullCells = p.getReal("coupling.gap_full_cells");
+  c.lubrication = p.getBool("coupling.lubrication");
+  c.lubricationCutoffCells = p.getReal("coupling.lubrication_cutoff");
+  c.lubricationMinGap = p.getReal("coupling.lubrication_min_gap");
+  c.lubricationTangential = p.getBool("coupling.lubrication_tangential");
+  c.tangentialCutoffCells = p.getReal("coupling.lubrication_tangential_cutoff");
+  c.tangentialCutoffPairCells = p.getReal("coupling.lubrication_tangential_cutoff_pair");
+  return c;
+}
+
+dem::LubricationOptions CouplingParameters::lubricationFor(double dynamicViscosity,
+                                                           double voxelSize) const {
+  dem::LubricationOptions o{dynamicViscosity, lubricationCutoffCells * voxelSize,
+                            lubricationMinGap, lubricationTangential,
+                            tangentialCutoffCells * voxelSize};
+  o.pairTangentialCutoff = tangentialCutoffPairCells * voxelSize;
   return o;
+}
+
+dem::LubricationOptions lubricationOptions(const ParameterSet& p, double dynamicViscosity,
+                                           double voxelSize) {
+  return couplingParameters(p).lubricationFor(dynamicViscosity, voxelSize);
 }
 
 namespace {
@@ -257,11 +280,11 @@ void checkBodiesInsideFaces(const FluidCase& fc, const dem::DemCase& dc) {
 }
 
 double diffusionLimitedStep(const FluidCase& fc, double diffusionMax) {
-  return fc.viscosity > 0 ? diffusionMax * fc.voxelSize * fc.voxelSize / fc.viscosity : 1e300;
+  return fc.kinematicViscosity > 0 ? diffusionMax * fc.voxelSize * fc.voxelSize / fc.kinematicViscosity : 1e300;
 }
 
 void checkFixedStepDiffusion(const ParameterSet& p, const FluidCase& fc, double dt) {
-  const double number = fc.viscosity * dt / (fc.voxelSize * fc.voxelSize);
+  const double number = fc.kinematicViscosity * dt / (fc.voxelSize * fc.voxelSize);
   if (number <= kCouplingDiffusionMax) return;
   throw InputError(at(p, "time.dt_fixed") +
                    fmt::format("time.dt_fixed = {} s gives nu dt / h^2 = {:.4g}, above {}: the "
@@ -269,7 +292,7 @@ void checkFixedStepDiffusion(const ParameterSet& p, const FluidCase& fc, double 
                                "1 / (nu dt / h^2) and is measured to lag or diverge beyond it "
                                "(coupling.diffusion_max, docs/VALIDATION.md); use at most {:.4g} s",
                                dt, number, kCouplingDiffusionMax,
-                               kCouplingDiffusionMax * fc.voxelSize * fc.voxelSize / fc.viscosity));
+                               kCouplingDiffusionMax * fc.voxelSize * fc.voxelSize / fc.kinematicViscosity));
 }
 
 double reducedGravity(const dem::DemSystem& dem, double rhoF) {
@@ -311,18 +334,12 @@ void checkBodyStates(const dem::DemCase& dc, const FluidCase& fc, long step, dou
 
 namespace {
 
-struct CouplingControl {
-  double maxBodyCells = 0.5;
-  double relaxationFraction = 0.25;
-  double diffusionMax = detail::kCouplingDiffusionDefault;
-};
-
 /// A coupled case, built and checked. Destroyed in reverse order: the coupling first.
 struct CoupledRun {
   FluidCase fc;
   TimeControl tc;
   OutputControl oc;
-  CouplingControl cc;
+  CouplingParameters cc;
   std::unique_ptr<dem::DemCase> dem;
   std::unique_ptr<FluidSolver> fluid;
   std::unique_ptr<coupling::CoupledSystem> coupled;
@@ -336,8 +353,7 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
   r.fc = fluidCaseFromParameters(p);
   r.tc = timeControlFromParameters(p);
   r.oc = outputControlFromParameters(p);
-  r.cc = {p.getReal("coupling.max_body_cells"), p.getReal("coupling.relaxation_fraction"),
-          p.getReal("coupling.diffusion_max")};
+  r.cc = couplingParameters(p);
   if (r.tc.endTime <= 0 && r.tc.maxSteps == 0)
     throw InputError("time.end = 0 and time.max_steps = 0: nothing to run");
   detail::checkNoFluidGravity(p, r.fc);
@@ -345,11 +361,10 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
                                          detail::couplingShapes(r.fc.voxelSize));
   // Sub-grid lubrication: solved with the bodies' equations under the implicit update
   // (CoupledSystem::setLubrication), in the DEM's sub-steps under the explicit one.
-  const bool implicit = p.getString("coupling.body_update") == "implicit";
+  const bool implicit = r.cc.implicitUpdate;
   const dem::LubricationOptions lubrication =
-      p.getBool("coupling.lubrication")
-          ? lubricationOptions(p, r.fc.density * r.fc.viscosity, r.fc.voxelSize)
-          : dem::LubricationOptions{};
+      r.cc.lubrication ? r.cc.lubricationFor(r.fc.density * r.fc.kinematicViscosity, r.fc.voxelSize)
+                       : dem::LubricationOptions{};
   if (lubrication.tangential && !implicit)
     throw InputError(fmt::format("{}coupling.lubrication_tangential = true needs "
                                  "coupling.body_update = \"implicit\" (the DEM's explicit "
@@ -358,7 +373,7 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
   if (!implicit) r.dem->system().setLubrication(lubrication);
   if (hooks.placeBodies) hooks.placeBodies(*r.dem);
   detail::checkCoupledGeometry(p, r.fc, *r.dem);
-  if (p.getBool("coupling.static_cells_inactive")) {
+  if (r.cc.staticCellsInactive) {
     std::vector<coupling::ImmersedBody> fixed;
     const dem::DemSystem& dem = r.dem->system();
     for (size_t i = 0; i < dem.bodies().size(); ++i)
@@ -371,11 +386,10 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
     logger().info("coupling: {} fluid cells; the cores of the fixed bodies are left out",
                   r.fluid->topology().fluidCount());
   r.coupled = std::make_unique<coupling::CoupledSystem>(
-      *r.fluid, r.dem->system(), r.fc.density, p.getReal("coupling.virtual_mass"),
+      *r.fluid, r.dem->system(), r.fc.density, r.cc.virtualMass,
       implicit ? coupling::BodyUpdate::Implicit : coupling::BodyUpdate::Explicit);
   if (implicit) r.coupled->setLubrication(lubrication);
-  const double gapFree = p.getReal("coupling.gap_free_cells");
-  const double gapFull = p.getReal("coupling.gap_full_cells");
+  const double gapFree = r.cc.gapFreeCells, gapFull = r.cc.gapFullCells;
   if (!coupling::ImmersedBoundary::gapFadeValid(gapFree, gapFull))
     throw InputError(fmt::format("{}coupling.gap_free_cells = {} must be below "
                                  "coupling.gap_full_cells = {} (or both 0: no fade)",
@@ -386,7 +400,7 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
         "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "
         "times for coupling.body_update = \"{}\" (docs/VALIDATION.md)",
         at(p, "coupling.relaxation_fraction"), r.cc.relaxationFraction,
-        r.coupled->maxStepOverRelaxation(), p.getString("coupling.body_update")));
+        r.coupled->maxStepOverRelaxation(), implicit ? "implicit" : "explicit"));
   r.maxAcceleration = detail::reducedGravity(r.dem->system(), r.fc.density);
   return r;
 }
@@ -427,7 +441,7 @@ void logSetup(const ParameterSet& p, const CoupledRun& r) {
   logger().info("coupled fluid + DEM: grid {} x {} x {} cells, h = {:.4g} m, {} fluid cells in {} "
                 "leaves; fluid density {} kg/m^3, viscosity {} m^2/s",
                 r.fc.cells[0], r.fc.cells[1], r.fc.cells[2], r.fc.voxelSize, topo.fluidCount(),
-                topo.leafCount(), r.fc.density, r.fc.viscosity);
+                topo.leafCount(), r.fc.density, r.fc.kinematicViscosity);
   r.dem->logSetup();
   const double tau = r.coupled->minRelaxationTime();
   logger().info("coupling: shapes' level sets at voxel h/2 = {:.4g} m; shortest rotational "

@@ -50,10 +50,30 @@ struct CoupledRunHooks {
 /// Declares the coupling.* keys.
 void declareCoupledParameters(ParameterSet& params);
 
-/// The sub-grid lubrication of the coupling.lubrication_* keys for a fluid of dynamic viscosity
-/// `viscosity` (Pa s) on cells of `voxelSize` (the cut-offs in cells become metres), whether or
-/// not coupling.lubrication is on: what a coupled run applies when it is.
-dem::LubricationOptions lubricationOptions(const ParameterSet& params, double viscosity,
+/// The coupling.* keys, read once (couplingParameters); the runs see this, not the keys.
+struct CouplingParameters {
+  double maxBodyCells = 0.5;        ///< coupling.max_body_cells, fluid cells per step
+  double relaxationFraction = 0.25; ///< coupling.relaxation_fraction
+  double diffusionMax = 4;          ///< coupling.diffusion_max, nu dt / h^2
+  double virtualMass = 8;           ///< coupling.virtual_mass, C
+  bool implicitUpdate = false;      ///< coupling.body_update = "implicit"
+  bool staticCellsInactive = true;  ///< coupling.static_cells_inactive
+  double gapFreeCells = 0.25, gapFullCells = 0.75;  ///< coupling.gap_*_cells
+  bool lubrication = false;         ///< coupling.lubrication
+  /// coupling.lubrication_*: cut-offs in fluid cells, the minimum gap as a fraction of R*.
+  double lubricationCutoffCells = 0.75, lubricationMinGap = 0.005;
+  bool lubricationTangential = false;
+  double tangentialCutoffCells = 0.5, tangentialCutoffPairCells = 1.0;
+
+  /// The sub-grid lubrication for a fluid of dynamic viscosity `dynamicViscosity` (Pa s) on
+  /// cells of `voxelSize` (the cut-offs in cells become metres), whether or not `lubrication`
+  /// is on: what a coupled run applies when it is.
+  dem::LubricationOptions lubricationFor(double dynamicViscosity, double voxelSize) const;
+};
+CouplingParameters couplingParameters(const ParameterSet& params);
+
+/// couplingParameters(params).lubricationFor(dynamicViscosity, voxelSize).
+dem::LubricationOptions lubricationOptions(const ParameterSet& params, double dynamicViscosity,
                                            double voxelSize);
 
 namespace detail {

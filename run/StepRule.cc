@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "engine/Errors.h"
-#include "solvers/fluid/ParallelOps.h"
+#include "engine/ParallelOps.h"
 
 namespace hfdib {
 

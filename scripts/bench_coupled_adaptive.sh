@@ -9,7 +9,7 @@ BIN=${1:-build}/apps/hfdib/hfdib
 OUT=${2:-/tmp/bench_coupled_adaptive}
 CASES=$(dirname "$0")/../assets/cases/coupled
 mkdir -p "$OUT"
-COMMON="--set output.fields_interval=0 --set output.progress_every=100000 --set output.checkpoint_interval=0"
+COMMON="--set output.fields_interval=0 --set output.progress_every=100000 --set output.checkpoint_minutes=0"
 run() {  # name case extra...
   local name=$1 case=$2; shift 2
   "$BIN" run "$CASES/$case" -o "$OUT/$name" $COMMON "$@" > "$OUT/$name.log" 2>&1

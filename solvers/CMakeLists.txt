@@ -1,10 +1,34 @@
-# hfdib_solvers: the physics: the fluid, the adaptive grid, the coupling, the rheometer's set-up.
-# The runs that drive them are in run/ (hfdib_run).
-add_library(hfdib_solvers
+# The physics, one target per layer, each linking only the layers it may use
+# (scripts/check_layers.py lists the include rules; the run layer is run/, hfdib_run):
+#   hfdib_fluid     incompressible Navier-Stokes on the uniform MAC grid (knows no particles)
+#   hfdib_dem       rigid bodies in contact, usable without the fluid (solvers/dem/)
+#   hfdib_coupling  the HFDIB immersed boundary between the fluid and the DEM bodies
+#   hfdib_amr       the adaptive (composite) grid, its fluid and its bodies
+#   hfdib_rheology  the rheometer's set-up and stress measures
+add_subdirectory(dem)
+
+add_library(hfdib_fluid
   fluid/PoissonMultigrid.cc
   fluid/MacGrid.cc
   fluid/FluidSolver.cc
   fluid/FluidParameters.cc
+)
+target_include_directories(hfdib_fluid PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(hfdib_fluid PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(hfdib_fluid PUBLIC hfdib_engine PRIVATE Eigen3::Eigen ${CHOLMOD_LIBRARY})
+
+add_library(hfdib_coupling
+  coupling/ImmersedBoundary.cc
+  coupling/ImplicitUpdate.cc
+  coupling/SharedFaces.cc
+  coupling/StaticWalls.cc
+  coupling/CoupledSystem.cc
+  coupling/VirtualMass.cc
+  coupling/CouplingCheckpoint.cc
+)
+target_link_libraries(hfdib_coupling PUBLIC hfdib_fluid hfdib_dem hfdib_geometry Eigen3::Eigen)
+
+add_library(hfdib_amr
   amr/CompositeGrid.cc
   amr/CompositeMultigrid.cc
   amr/CompositeFluid.cc
@@ -17,19 +41,18 @@ add_library(hfdib_solvers
   amr/CompositeBodies.cc
   amr/CompositeBodiesCheckpoint.cc
   amr/Regrid.cc
-  coupling/ImmersedBoundary.cc
-  coupling/ImplicitUpdate.cc
-  coupling/SharedFaces.cc
-  coupling/StaticWalls.cc
-  coupling/CoupledSystem.cc
-  coupling/VirtualMass.cc
-  coupling/CouplingCheckpoint.cc
+)
+target_include_directories(hfdib_amr PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(hfdib_amr PUBLIC hfdib_coupling PRIVATE Eigen3::Eigen ${CHOLMOD_LIBRARY})
+
+add_library(hfdib_rheology
   rheology/Rheometer.cc
   rheology/Seeding.cc
 )
-target_include_directories(hfdib_solvers PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(hfdib_solvers PRIVATE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(hfdib_solvers
-  PUBLIC hfdib_engine hfdib_geometry hfdib_dem
-  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY})
-add_subdirectory(dem)
+target_link_libraries(hfdib_rheology PUBLIC hfdib_coupling hfdib_dem
+  PRIVATE nlohmann_json::nlohmann_json)
+
+# Every solver layer, for the tests and benchmarks that use several.
+add_library(hfdib_solvers INTERFACE)
+target_link_libraries(hfdib_solvers INTERFACE hfdib_fluid hfdib_dem hfdib_coupling hfdib_amr
+  hfdib_rheology)

@@ -40,3 +40,8 @@ add_subdirectory(validation)
 add_test(NAME scripts_rheology_models
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_rheology_models.py)
 set_tests_properties(scripts_rheology_models PROPERTIES LABELS unit TIMEOUT 60)
+
+# The layer rules (scripts/check_layers.py): a forbidden #include fails CI.
+add_test(NAME layers_include_rules
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers_include_rules PROPERTIES LABELS unit)

@@ -7,7 +7,7 @@
 
 #include "engine/Errors.h"
 #include "solvers/amr/CompositeFluid.h"
-#include "solvers/fluid/ParallelOps.h"
+#include "engine/ParallelOps.h"
 
 namespace hfdib {
 

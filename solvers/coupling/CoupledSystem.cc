@@ -17,7 +17,7 @@ CoupledSystem::CoupledSystem(FluidSolver& fluid, dem::DemSystem& dem, double flu
                              double virtualMass, BodyUpdate update)
     : fluid_(fluid), dem_(dem), density_(fluidDensity),
       virtualMass_(update == BodyUpdate::Implicit ? 0.0 : virtualMass), update_(update),
-      ib_(fluid.mac(), fluidDensity, fluid.fluidCase().viscosity) {
+      ib_(fluid.mac(), fluidDensity, fluid.fluidCase().kinematicViscosity) {
   fluid_.setSource([this](FaceField& rhs, double dt) { ib_.addSource(rhs, dt); });
   fluid_.setForcing([this](FaceField& u, double dt) { ib_.applyForcing(u, dt, bodies_); });
   slideWallsWithTheBox();
@@ -112,7 +112,7 @@ void CoupledSystem::linkBodies() {
     }
     if (lubrication_.tangential)
       l.resistance += dem::tangentialResistance(
-          lubrication_.viscosity, radius(f.a), f.b >= 0 ? radius(f.b) : inf, f.normal,
+          lubrication_.dynamicViscosity, radius(f.a), f.b >= 0 ? radius(f.b) : inf, f.normal,
           dem::tangentialLogFactor(lubrication_, f.gap, f.effectiveRadius, f.b < 0));
     links.push_back(l);
   }
@@ -140,7 +140,7 @@ double maxBodySpeed(const dem::DemSystem& dem) {
 }
 
 double CoupledSystem::relaxationTime(size_t i) const {
-  return rotationalRelaxationTime(dem_, i, density_, fluid_.fluidCase().viscosity);
+  return rotationalRelaxationTime(dem_, i, density_, fluid_.fluidCase().kinematicViscosity);
 }
 
 double CoupledSystem::minRelaxationTime() const {
@@ -151,7 +151,7 @@ double CoupledSystem::minRelaxationTime() const {
 }
 
 void CoupledSystem::checkStability(double dt) const {
-  const double nu = fluid_.fluidCase().viscosity;
+  const double nu = fluid_.fluidCase().kinematicViscosity;
   for (size_t i = 0; i < dem_.bodies().size(); ++i) {
     const dem::RigidBody& b = dem_.bodies()[i];
     if (!b.movesFreely()) continue;

@@ -144,7 +144,7 @@ std::vector<HydroLoad> StaticWalls::loads(const FluidSolver& fluid, double densi
       out[b].torque += r.cross(f);
       out[b].moment += r * f.transpose();
     }
-    const double nu = fluid.fluidCase().viscosity;
+    const double nu = fluid.fluidCase().kinematicViscosity;
     for (const ViscousFace& v : viscous_[b]) {
       const Vec3 f = density * nu * h * v.weight * fluid.velocity()[v.component][v.face] *
                      Vec3::Unit(v.component);

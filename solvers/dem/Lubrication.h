@@ -20,7 +20,7 @@
 namespace hfdib::dem {
 
 struct LubricationOptions {
-  double viscosity = 0;  ///< dynamic, Pa s; 0: off
+  double dynamicViscosity = 0;  ///< mu, Pa s; 0: off
   double cutoff = 0;     ///< h_c, m (about one fluid cell)
   double minGap = 0.005; ///< h_min as a fraction of R*
   /// Also the tangential and rotational log terms (GapResistance.h); only the coupling's
@@ -34,7 +34,7 @@ struct LubricationOptions {
   /// surfaces frees more of the gap than at a wall, so the resolved flow gives up the
   /// tangential resistance further out (docs/VALIDATION.md, two spheres sliding and rolling).
   double pairTangentialCutoff = 0;
-  bool enabled() const { return viscosity > 0 && cutoff > 0; }
+  bool enabled() const { return dynamicViscosity > 0 && cutoff > 0; }
   /// h_t for a gap with a wall (wall = true) or between two bodies.
   double tangentialCutoffFor(bool wall) const {
     const double t = tangentialCutoff > 0 ? tangentialCutoff : cutoff;
@@ -54,7 +54,7 @@ inline double lubricationDampingAt(const LubricationOptions& o, double gap,
   if (!o.enabled() || gap >= o.cutoff || !(effectiveRadius > 0)) return 0;
   const double h = std::max(gap, o.minGap * effectiveRadius);
   if (h >= o.cutoff) return 0;
-  return 6 * std::numbers::pi * o.viscosity * effectiveRadius * effectiveRadius *
+  return 6 * std::numbers::pi * o.dynamicViscosity * effectiveRadius * effectiveRadius *
          (1 / h - 1 / o.cutoff);
 }
 
@@ -70,7 +70,7 @@ inline double lubricationDamping(const LubricationOptions& o, double effectiveRa
   if (!o.enabled()) return 0;
   const double h = o.minGap * effectiveRadius;
   return h < o.cutoff
-             ? 6 * std::numbers::pi * o.viscosity * effectiveRadius * effectiveRadius *
+             ? 6 * std::numbers::pi * o.dynamicViscosity * effectiveRadius * effectiveRadius *
                    (1 / h - 1 / o.cutoff)
              : 0.0;
 }

@@ -29,7 +29,7 @@ struct FluidCase {
   std::function<bool(int, int, int)> solid;
   std::array<BoundaryFace, 6> faces{};
   double density = 1;                       ///< kg/m^3
-  double viscosity = 0.01;                  ///< kinematic, m^2/s
+  double kinematicViscosity = 0.01;         ///< nu, m^2/s (fluid.viscosity)
   Vec3d bodyForce{0, 0, 0};                 ///< m/s^2 (gravity or pressure gradient / density)
   std::string advection = "van_leer";       ///< "central" or "van_leer"
   double pressureTolerance = 1e-6;          ///< relative residual of the Poisson solve

@@ -63,7 +63,7 @@ FluidCase fluidCaseFromParameters(const ParameterSet& p) {
   }
   c.region = p.getString("domain.region");
   c.density = p.getReal("fluid.density");
-  c.viscosity = p.getReal("fluid.viscosity");
+  c.kinematicViscosity = p.getReal("fluid.viscosity");
   c.bodyForce = p.getVec3("fluid.body_force");
   c.advection = p.getString("fluid.advection");
   for (int f = 0; f < 6; ++f) {

@@ -7,7 +7,7 @@
 
 #include "engine/Errors.h"
 #include "engine/Log.h"
-#include "solvers/fluid/ParallelOps.h"
+#include "engine/ParallelOps.h"
 
 namespace hfdib {
 namespace {
@@ -172,7 +172,7 @@ int FluidSolver::solveViscous(double a, const FaceField& rhs, FaceField& x) {
 
 const StepStats& FluidSolver::step(double dt) {
   const double h = topo_->voxelSize();
-  const double nu = case_.viscosity;
+  const double nu = case_.kinematicViscosity;
   const size_t n = topo_->cellCount();
   stats_ = StepStats{};
   const auto tStart = Clock::now();
@@ -262,7 +262,7 @@ double FluidSolver::stableTimeStep(double cfl, double diffusionMax, const Vec3d&
   const double h = topo_->voxelSize();
   const double speed = m[0] + m[1] + m[2];
   double dt = speed > 0 ? cfl * h / speed : std::numeric_limits<double>::infinity();
-  if (case_.viscosity > 0) dt = std::min(dt, diffusionMax * h * h / case_.viscosity);
+  if (case_.kinematicViscosity > 0) dt = std::min(dt, diffusionMax * h * h / case_.kinematicViscosity);
   return dt;
 }
 
@@ -291,7 +291,7 @@ double FluidSolver::maxDivergence() const {
 }
 
 Vec3d FluidSolver::wallShearStress(int face) const {
-  Vec3d t = mac_.wallShearStress(u_, face, case_.viscosity);
+  Vec3d t = mac_.wallShearStress(u_, face, case_.kinematicViscosity);
   for (auto& v : t) v *= case_.density;
   return t;
 }

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "solvers/fluid/ParallelOps.h"
+#include "engine/ParallelOps.h"
 
 namespace hfdib {
 namespace {

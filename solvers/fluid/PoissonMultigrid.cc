@@ -9,7 +9,7 @@
 
 #include "engine/Errors.h"
 #include "engine/Log.h"
-#include "solvers/fluid/ParallelOps.h"
+#include "engine/ParallelOps.h"
 
 namespace hfdib {
 namespace {

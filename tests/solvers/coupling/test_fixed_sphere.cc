@@ -62,7 +62,7 @@ DragResult runSphere(double re, double cellsPerDiameter, double widthInD, double
   FluidCase fc = fluidCaseFromParameters(p);
   if (inactiveInterior) fc.solid = staticSolidCells(bodies, h);
   FluidSolver solver(fc);
-  ImmersedBoundary ib(solver.mac(), 1.0, solver.fluidCase().viscosity);
+  ImmersedBoundary ib(solver.mac(), 1.0, solver.fluidCase().kinematicViscosity);
   ib.project(bodies);
   const StaticWalls walls(solver, bodies);  // none unless the interior was left out
   solver.setVelocity([&](int a, double, double, double) { return a == 0 ? U : 0.0; });

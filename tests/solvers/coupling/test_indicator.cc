@@ -61,7 +61,7 @@ double sphereVolumeError(double cellsPerDiameter, const Vec3& centre) {
                                   fmt::format("domain.size=[{:.17g},{:.17g},{:.17g}]", n * h,
                                               n * h, n * h)});
   FluidSolver s(fc);
-  ImmersedBoundary ib(s.mac(), 1.0, s.fluidCase().viscosity);
+  ImmersedBoundary ib(s.mac(), 1.0, s.fluidCase().kinematicViscosity);
   ImmersedBody body;
   body.levelSet = buildLevelSet(SphereShape{R}, couplingResolution(cellsPerDiameter));
   body.pose.position_m = centre * (n * h);

@@ -59,7 +59,7 @@ ArrayResult runArray(double cellsPerDiameter, double boxInDiameters) {
   const double h = D / cellsPerDiameter, L = n * h;
   FluidSolver solver(periodicBox(n, L, nu, g));
   const char* mode = std::getenv("HFDIB_IB_MODE");
-  ImmersedBoundary ib(solver.mac(), 1.0, solver.fluidCase().viscosity,
+  ImmersedBoundary ib(solver.mac(), 1.0, solver.fluidCase().kinematicViscosity,
                       mode && std::string(mode) == "volume" ? ForcingMode::Volume
                                                             : ForcingMode::Interpolated);
   std::vector<ImmersedBody> bodies(1);
@@ -148,7 +148,7 @@ DenseResult runDenseArray(int n, double dm, double diffusionMax = 0, double tEnd
   FluidCase fc = periodicBox(n, L, nu, g);
   if (inactiveCore) fc.solid = staticSolidCells(bodies, h);
   FluidSolver solver(fc);
-  ImmersedBoundary ib(solver.mac(), 1.0, solver.fluidCase().viscosity);
+  ImmersedBoundary ib(solver.mac(), 1.0, solver.fluidCase().kinematicViscosity);
   ib.project(bodies);
   std::unique_ptr<StaticWalls> walls;
   if (inactiveCore) walls = std::make_unique<StaticWalls>(solver, bodies);
@@ -359,7 +359,7 @@ TEST(PeriodicArray, TwoNearlyTouchingSpheres) {
   const int n = 24;
   const double h = D / cpd, L = n * h;
   FluidSolver solver(periodicBox(n, L, nu, g));
-  ImmersedBoundary ib(solver.mac(), 1.0, solver.fluidCase().viscosity);
+  ImmersedBoundary ib(solver.mac(), 1.0, solver.fluidCase().kinematicViscosity);
   std::vector<ImmersedBody> bodies(2);
   const double offset = R + 0.1 * h;  // centre to the symmetry plane
   for (int b = 0; b < 2; ++b) {
@@ -399,7 +399,7 @@ GalileanResult runGalilean(double cellsPerDiameter, double boxInDiameters, doubl
   const int n = static_cast<int>(std::lround(boxInDiameters * cellsPerDiameter));
   const double h = D / cellsPerDiameter, L = n * h;
   FluidSolver solver(periodicBox(n, L, nu, g));
-  ImmersedBoundary ib(solver.mac(), 1.0, solver.fluidCase().viscosity);
+  ImmersedBoundary ib(solver.mac(), 1.0, solver.fluidCase().kinematicViscosity);
   std::vector<ImmersedBody> bodies(1);
   bodies[0].levelSet = buildLevelSet(SphereShape{R}, couplingResolution(cellsPerDiameter));
   // Off-centre start, so that the 0.7 D of travel stays clear of the periodic seam (the cover
