@@ -47,6 +47,17 @@ BodyFrameLevelSet toBodyFrame(const LevelSet& input) {
   return body;
 }
 
+LevelSet translatedLevelSet(const LevelSet& input, const Vec3& shift_m) {
+  // A shallow copy shares the tree; the transform is replaced, not changed in place (the copy
+  // shares it too).
+  openvdb::FloatGrid::Ptr grid = openvdb::ConstPtrCast<openvdb::FloatGrid>(vdbGrid(input))->copy();
+  openvdb::math::Transform::Ptr xform = grid->transform().copy();
+  const Vec3 shift = shift_m / kGridLengthUnit_m;
+  xform->postTranslate(openvdb::Vec3d(shift.x(), shift.y(), shift.z()));
+  grid->setTransform(xform);
+  return levelSetFromVdb(grid);
+}
+
 BodyFrameLevelSet importVdbBody(const std::string& path, const std::string& gridName) {
   return toBodyFrame(LevelSet::read(path, gridName));
 }

@@ -25,6 +25,11 @@ struct BodyFrameLevelSet {
 /// moments) along x, y, z.
 BodyFrameLevelSet toBodyFrame(const LevelSet& input);
 
+/// The level set moved by shift_m: its grid's transform is translated, the voxels are not
+/// resampled (sub-voxel shifts included), so the mass properties move exactly with it. Shares the
+/// input's voxels.
+LevelSet translatedLevelSet(const LevelSet& input, const Vec3& shift_m);
+
 /// LevelSet::read + toBodyFrame: a named level-set grid of a .vdb file as a body.
 BodyFrameLevelSet importVdbBody(const std::string& path, const std::string& gridName);
 

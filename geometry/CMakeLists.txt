@@ -4,6 +4,7 @@
 # PRIVATE so that its -frounding-math does not reach other targets.
 find_package(CGAL REQUIRED)
 find_package(TIFF REQUIRED)
+find_package(ZLIB REQUIRED)
 add_library(hfdib_geometry_cgal STATIC MeshImport.cc)
 target_include_directories(hfdib_geometry_cgal PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(hfdib_geometry_cgal PRIVATE CGAL::CGAL Eigen3::Eigen fmt::fmt)
@@ -18,6 +19,7 @@ add_library(hfdib_geometry
   TriangleMesh.cc
   BodyFrame.cc
   CtImport.cc
+  RawVolume.cc
   PoreSize.cc
   SyntheticWall.cc
   SceneWriter.cc
@@ -26,4 +28,4 @@ add_library(hfdib_geometry
 target_include_directories(hfdib_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hfdib_geometry
   PUBLIC hfdib_engine Eigen3::Eigen
-  PRIVATE hfdib_geometry_cgal OpenVDB::openvdb TBB::tbb TIFF::TIFF fmt::fmt)
+  PRIVATE hfdib_geometry_cgal OpenVDB::openvdb TBB::tbb TIFF::TIFF ZLIB::ZLIB fmt::fmt)

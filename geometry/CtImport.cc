@@ -1,4 +1,5 @@
-// CT volume readers (libtiff, raw + .mhd), Otsu threshold and wall segmentation into a level set.
+// CT volume readers (TIFF here; raw volumes behind headers in RawVolume.cc), Otsu threshold and
+// wall segmentation into a level set.
 #include "geometry/CtImport.h"
 
 #include <fmt/format.h>
@@ -12,190 +13,17 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <sstream>
 
 #include "engine/Errors.h"
+#include "engine/VdbFile.h"
 #include "geometry/MassProperties.h"
+#include "geometry/RawVolume.h"
 #include "geometry/VdbAccess.h"
 
 namespace hfdib {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// raw + MetaImage header (https://itk.org/Wiki/ITK/MetaIO/Documentation).
-/// Layout of a raw volume described by a detached header (.mhd or .nhdr).
-struct RawLayout {
-  std::array<int, 3> dims{0, 0, 0};
-  int bits = 8;
-  bool bigEndian = false;
-  double voxelSize_m = 0;
-  std::string raw;  // data file path
-};
-
-std::string trimmed(std::string s) {
-  s.erase(0, s.find_first_not_of(" \t\r"));
-  s.erase(s.find_last_not_of(" \t\r") + 1);
-  return s;
-}
-
-/// The "key<sep>value" lines of a detached header (NRRD: ':'; MetaImage: '='), '#' comments.
-struct HeaderKeys {
-  std::string header;
-  std::map<std::string, std::string> values;
-
-  HeaderKeys(const std::string& path, char separator) : header(path) {
-    std::ifstream in(path);
-    if (!in) throw IoError(fmt::format("cannot open '{}'", path));
-    for (std::string line; std::getline(in, line);) {
-      if (!line.empty() && line[0] == '#') continue;
-      const auto sep = line.find(separator);
-      if (sep == std::string::npos) continue;
-      values[trimmed(line.substr(0, sep))] = trimmed(line.substr(sep + 1));
-    }
-  }
-  bool has(const std::string& key) const { return values.count(key) > 0; }
-  /// The value of key (empty if absent).
-  std::string get(const std::string& key) const { return has(key) ? values.at(key) : ""; }
-  /// The value of a required key; InputError naming the header and key if absent.
-  const std::string& need(const std::string& key) const {
-    if (!has(key)) throw InputError(fmt::format("'{}': missing key '{}'", header, key));
-    return values.at(key);
-  }
-  /// Three positive voxel counts from a 3-dimensional header (dimension key must read "3").
-  std::array<int, 3> dims(const std::string& dimensionKey, const std::string& sizesKey) const {
-    if (need(dimensionKey) != "3")
-      throw InputError(fmt::format("'{}': {} must be 3", header, dimensionKey));
-    std::array<int, 3> d{0, 0, 0};
-    std::istringstream in(need(sizesKey));
-    in >> d[0] >> d[1] >> d[2];
-    if (!in || *std::min_element(d.begin(), d.end()) <= 0)
-      throw InputError(fmt::format("'{}': bad {} '{}'", header, sizesKey, get(sizesKey)));
-    return d;
-  }
-};
-
-double isotropicSpacing(const std::string& header, const std::string& key,
-                        const std::string& text, double unit_m) {
-  std::string cleaned = text;
-  for (char& c : cleaned)
-    if (c == '(' || c == ')' || c == ',') c = ' ';
-  std::istringstream in(cleaned);
-  std::vector<double> v;
-  for (double x; in >> x;) v.push_back(x);
-  // "spacings: sx sy sz" or "space directions: (sx,0,0) (0,sy,0) (0,0,sz)"
-  double sx = 0, sy = 0, sz = 0;
-  if (v.size() == 3) sx = v[0], sy = v[1], sz = v[2];
-  if (v.size() == 9) sx = v[0], sy = v[4], sz = v[8];
-  if (sx <= 0 || std::abs(sx - sy) > 1e-6 * sx || std::abs(sx - sz) > 1e-6 * sx)
-    throw InputError(
-        fmt::format("'{}': {} '{}' must give three equal positive spacings", header, key, text));
-  return sx * unit_m;
-}
-
-RawLayout parseMhd(const std::string& header, double voxelSize_m, double spacingUnit_m) {
-  const HeaderKeys keys(header, '=');
-  RawLayout l;
-  l.dims = keys.dims("NDims", "DimSize");
-  const std::string type = keys.need("ElementType");
-  if (type == "MET_UCHAR")
-    l.bits = 8;
-  else if (type == "MET_USHORT")
-    l.bits = 16;
-  else
-    throw InputError(
-        fmt::format("'{}': unsupported ElementType {} (MET_UCHAR or MET_USHORT)", header, type));
-  l.bigEndian = keys.get("BinaryDataByteOrderMSB") == "True" ||
-                keys.get("ElementByteOrderMSB") == "True";
-  l.voxelSize_m = voxelSize_m > 0 ? voxelSize_m
-                                  : isotropicSpacing(header, "ElementSpacing",
-                                                     keys.need("ElementSpacing"), spacingUnit_m);
-  const std::string dataFile = keys.need("ElementDataFile");
-  if (dataFile == "LOCAL")
-    throw InputError(fmt::format(
-        "'{}': ElementDataFile LOCAL is not supported; use a separate raw file", header));
-  l.raw = (fs::path(header).parent_path() / dataFile).string();
-  return l;
-}
-
-/// NRRD with a detached header (.nhdr): type uchar/ushort, encoding raw, 3 dimensions.
-RawLayout parseNhdr(const std::string& header, double voxelSize_m, double spacingUnit_m) {
-  const HeaderKeys keys(header, ':');
-  RawLayout l;
-  l.dims = keys.dims("dimension", "sizes");
-  const std::string type = keys.need("type");
-  if (type == "uchar" || type == "unsigned char" || type == "uint8" || type == "uint8_t")
-    l.bits = 8;
-  else if (type == "ushort" || type == "unsigned short" || type == "uint16" || type == "uint16_t")
-    l.bits = 16;
-  else
-    throw InputError(fmt::format("'{}': unsupported type '{}' (uchar or ushort)", header, type));
-  if (keys.need("encoding") != "raw")
-    throw InputError(
-        fmt::format("'{}': unsupported encoding '{}' (raw only)", header, keys.get("encoding")));
-  l.bigEndian = keys.get("endian") == "big";
-  if (voxelSize_m > 0) {
-    l.voxelSize_m = voxelSize_m;
-  } else if (keys.has("spacings")) {
-    l.voxelSize_m = isotropicSpacing(header, "spacings", keys.get("spacings"), spacingUnit_m);
-  } else {
-    l.voxelSize_m = isotropicSpacing(header, "space directions", keys.need("space directions"),
-                                     spacingUnit_m);
-  }
-  const std::string dataFile =
-      keys.has("data file") ? keys.get("data file") : keys.need("datafile");
-  l.raw = (fs::path(header).parent_path() / dataFile).string();
-  return l;
-}
-
-/// A raw volume (8- or 16-bit, either byte order) streamed slice by slice.
-class RawReader final : public SliceReader {
- public:
-  RawReader(const std::string& header, const RawLayout& layout) : raw_(layout.raw) {
-    info_.dims = layout.dims;
-    info_.bitsPerSample = layout.bits;
-    info_.voxelSize_m = layout.voxelSize_m;
-    info_.source = raw_;
-    bigEndian_ = layout.bigEndian;
-    const std::uintmax_t expected =
-        std::uintmax_t(info_.dims[0]) * info_.dims[1] * info_.dims[2] * (info_.bitsPerSample / 8);
-    if (!fs::exists(raw_))
-      throw IoError(fmt::format("'{}': data file '{}' not found", header, raw_));
-    const std::uintmax_t size = fs::file_size(raw_);
-    if (size != expected)
-      throw InputError(fmt::format(
-          "'{}': header says {}x{}x{} x {} bytes = {} bytes, but '{}' has {} bytes ({})", header,
-          info_.dims[0], info_.dims[1], info_.dims[2], info_.bitsPerSample / 8, expected, raw_,
-          size, size < expected ? "truncated" : "header and file size disagree"));
-    file_.open(raw_, std::ios::binary);
-    if (!file_) throw IoError(fmt::format("cannot open '{}'", raw_));
-  }
-  const VolumeInfo& info() const override { return info_; }
-  void readSlice(int z, std::vector<std::uint16_t>& values) override {
-    const std::size_t count = std::size_t(info_.dims[0]) * info_.dims[1];
-    const std::size_t bytes = info_.bitsPerSample / 8;
-    buffer_.resize(count * bytes);
-    file_.seekg(std::streamoff(z) * std::streamoff(count * bytes));
-    file_.read(reinterpret_cast<char*>(buffer_.data()), std::streamsize(buffer_.size()));
-    if (!file_) throw IoError(fmt::format("'{}': read error at slice {}", raw_, z));
-    values.resize(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      if (bytes == 1)
-        values[i] = buffer_[i];
-      else
-        values[i] = bigEndian_ ? std::uint16_t(buffer_[2 * i] << 8 | buffer_[2 * i + 1])
-                               : std::uint16_t(buffer_[2 * i + 1] << 8 | buffer_[2 * i]);
-    }
-  }
-
- private:
-  VolumeInfo info_;
-  std::string raw_;
-  bool bigEndian_ = false;
-  std::ifstream file_;
-  std::vector<unsigned char> buffer_;
-};
 
 /// Slices from TIFF pages: one multi-page file, or one page per file of a folder.
 class TiffReader final : public SliceReader {
@@ -253,8 +81,21 @@ class TiffReader final : public SliceReader {
 
  private:
   static TIFF* open(const std::string& name) {
+    // A TIFF starts with "II*\0" or "MM\0*" (BigTIFF: 43 for 42); anything else is bad input,
+    // not an I/O error, and libtiff's own message is not shown.
+    std::ifstream in(name, std::ios::binary);
+    if (!in) throw IoError(fmt::format("cannot open '{}'", name));
+    unsigned char magic[4] = {0, 0, 0, 0};
+    in.read(reinterpret_cast<char*>(magic), 4);
+    const bool little = magic[0] == 'I' && magic[1] == 'I' && (magic[2] == 42 || magic[2] == 43) &&
+                        magic[3] == 0;
+    const bool big = magic[0] == 'M' && magic[1] == 'M' && magic[2] == 0 &&
+                     (magic[3] == 42 || magic[3] == 43);
+    if (!little && !big)
+      throw InputError(fmt::format("'{}' is not a TIFF file (no TIFF header)", name));
+    TIFFSetErrorHandler(nullptr);
     TIFF* tif = TIFFOpen(name.c_str(), "r");
-    if (!tif) throw IoError(fmt::format("cannot open TIFF '{}'", name));
+    if (!tif) throw InputError(fmt::format("'{}' is not a readable TIFF file", name));
     return tif;
   }
   void checkPage(TIFF* tif, const std::string& name, int z) {
@@ -388,12 +229,12 @@ std::unique_ptr<SliceReader> openVolume(const std::string& path, double voxelSiz
   }
   if (isTiff(path))
     return std::make_unique<TiffReader>(std::vector<std::string>{path}, voxelSize_m);
-  if (fs::path(path).extension() == ".mhd")
-    return std::make_unique<RawReader>(path, parseMhd(path, voxelSize_m, mhdSpacingUnit_m));
-  if (fs::path(path).extension() == ".nhdr")
-    return std::make_unique<RawReader>(path, parseNhdr(path, voxelSize_m, mhdSpacingUnit_m));
+  const std::string ext = fs::path(path).extension().string();
+  if (ext == ".mhd" || ext == ".mha") return openMetaImage(path, voxelSize_m, mhdSpacingUnit_m);
+  if (ext == ".nhdr") return openNrrd(path, voxelSize_m, mhdSpacingUnit_m);
   throw InputError(fmt::format(
-      "'{}': unsupported volume (a folder of TIFF slices, .tif/.tiff, .mhd or .nhdr)", path));
+      "'{}': unsupported volume (a folder of TIFF slices, .tif/.tiff, .mhd, .mha or .nhdr)",
+      path));
 }
 
 int otsuThreshold(const std::vector<std::uint64_t>& histogram) {
@@ -450,6 +291,33 @@ void measurePores(const openvdb::BoolGrid& solid, const VolumeInfo& info,
 
 }  // namespace
 
+int segmentationThreshold(SliceReader& reader, const SegmentationOptions& options) {
+  if (options.threshold >= 0) return options.threshold;
+  const VolumeInfo& info = reader.info();
+  std::vector<std::uint16_t> slice;
+  std::vector<std::uint64_t> histogram(std::size_t(1) << info.bitsPerSample, 0);
+  for (int z = 0; z < info.dims[2]; ++z) {
+    reader.readSlice(z, slice);
+    for (std::uint16_t v : slice) ++histogram[std::min<std::size_t>(v, histogram.size() - 1)];
+  }
+  return otsuThreshold(histogram);
+}
+
+double meanPoreChordVoxels(SliceReader& reader, const SegmentationOptions& options) {
+  const int threshold = segmentationThreshold(reader, options);
+  const auto& n = reader.info().dims;
+  PoreChordCounter chords(n);
+  std::vector<std::uint16_t> slice;
+  std::vector<std::uint8_t> solid(std::size_t(n[0]) * n[1]);
+  for (int z = 0; z < n[2]; ++z) {
+    reader.readSlice(z, slice);
+    for (std::size_t i = 0; i < solid.size(); ++i)
+      solid[i] = options.solidIsBright ? slice[i] >= threshold : slice[i] <= threshold;
+    chords.addSlice(solid);
+  }
+  return chords.meanChordVoxels();
+}
+
 LevelSet segmentWall(SliceReader& reader, const SegmentationOptions& options,
                      WallReport* reportOut) {
   const auto start = std::chrono::steady_clock::now();
@@ -457,16 +325,8 @@ LevelSet segmentWall(SliceReader& reader, const SegmentationOptions& options,
   WallReport report;
   report.info = info;
   std::vector<std::uint16_t> slice;
-  report.threshold = options.threshold;
-  if (options.threshold < 0) {
-    std::vector<std::uint64_t> histogram(std::size_t(1) << info.bitsPerSample, 0);
-    for (int z = 0; z < info.dims[2]; ++z) {
-      reader.readSlice(z, slice);
-      for (std::uint16_t v : slice) ++histogram[std::min<std::size_t>(v, histogram.size() - 1)];
-    }
-    report.threshold = otsuThreshold(histogram);
-    report.otsu = true;
-  }
+  report.threshold = segmentationThreshold(reader, options);
+  report.otsu = options.threshold < 0;
   auto solid = openvdb::BoolGrid::create(false);
   solid->setTransform(
       openvdb::math::Transform::createLinearTransform(info.voxelSize_m / kGridLengthUnit_m));
@@ -559,21 +419,16 @@ LevelSet segmentWall(SliceReader& reader, const SegmentationOptions& options,
   return wall;
 }
 
-void writeWallVdb(const std::string& path, const LevelSet& wall) {
+double writeWallVdb(const std::string& path, const LevelSet& wall) {
   openvdb::initialize();
-  openvdb::FloatGrid::Ptr levelSet = vdbGrid(wall)->deepCopy();
+  double unit_m = 1;
+  openvdb::FloatGrid::Ptr levelSet = fileGrid(*vdbGrid(wall), &unit_m);
   levelSet->setName("wall");
-  levelSet->insertMeta("length_unit_m", openvdb::DoubleMetadata(kGridLengthUnit_m));
   openvdb::FloatGrid::Ptr density = levelSet->deepCopy();
   openvdb::tools::sdfToFogVolume(*density);
   density->setName("density");
-  try {
-    openvdb::io::File file(path);
-    file.write({levelSet, density});
-    file.close();
-  } catch (const openvdb::Exception& e) {
-    throw IoError(fmt::format("cannot write '{}': {}", path, e.what()));
-  }
+  writeVdbFileAtomic(path, {levelSet, density}, openvdb::MetaMap(), "wall");
+  return unit_m;
 }
 
 }  // namespace hfdib

@@ -1,6 +1,6 @@
 #pragma once
-// CT volumes (TIFF stacks, raw + .mhd) streamed slice by slice and segmented into a porous-wall
-// level set (solid = inside). The library side of `hfdib ct2vdb` (apps/hfdib/Ct2Vdb.cc).
+// CT volumes (TIFF stacks, raw volumes behind .mhd/.mha/.nhdr headers) streamed slice by slice
+// and segmented into a porous-wall level set (solid = inside). The library side of `hfdib ct2vdb` (apps/hfdib/Ct2Vdb.cc).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -30,12 +30,14 @@ class SliceReader {
 };
 
 /// Opens a volume: a folder of .tif/.tiff slices (sorted by name), a multi-page .tif/.tiff, a
-/// .mhd header with its raw file (MET_UCHAR or MET_USHORT, either byte order), or a detached NRRD
-/// header .nhdr (type uchar/ushort, encoding raw, spacings or space directions). voxelSize_m > 0
-/// overrides the header; .mhd ElementSpacing is read in mhdSpacingUnit_m (MetaImage files from
-/// scanners are in mm). TIFF has no reliable spacing: voxelSize_m is then required.
+/// MetaImage header (.mhd with its data file, .mha with the data after the header; MET_UCHAR or
+/// MET_USHORT, either byte order, HeaderSize, zlib CompressedData), or a detached NRRD header
+/// .nhdr (type uchar/ushort, encoding raw or gzip, spacings or space directions, byte skip; see
+/// RawVolume.h). voxelSize_m > 0 overrides the header; MetaImage ElementSpacing and NRRD spacings
+/// are read in mhdSpacingUnit_m (MetaImage files from scanners are in mm). TIFF has no reliable
+/// spacing: voxelSize_m is then required.
 /// Throws InputError (slices of different sizes, header and file size disagree, truncated file,
-/// unsupported bit depth or layout, missing voxel size) or IoError (cannot open).
+/// unsupported bit depth, layout, channel count or rotation, missing voxel size) or IoError.
 std::unique_ptr<SliceReader> openVolume(const std::string& path, double voxelSize_m = 0,
                                         double mhdSpacingUnit_m = 1e-3);
 
@@ -88,6 +90,15 @@ struct WallReport {
   double seconds = 0;
 };
 
+/// The solid/pore threshold of the options: options.threshold, or Otsu's over the volume's
+/// histogram (one streamed pass) when it is -1.
+int segmentationThreshold(SliceReader& reader, const SegmentationOptions& options);
+
+/// Mean pore chord (WallReport::meanPoreChord_m) in voxels of the raw segmentation at the
+/// threshold of the options (no island removal or pore filling): two streamed passes, memory of
+/// one slice. For checking a resampling before it is done.
+double meanPoreChordVoxels(SliceReader& reader, const SegmentationOptions& options);
+
 /// Segments the volume (two streamed passes: histogram for Otsu, then the solid topology into an
 /// OpenVDB BoolGrid) and converts it with openvdb::tools::topologyToLevelSet (interface on the
 /// voxel faces between solid and pore, no closing or smoothing). Throws InputError on an empty or
@@ -97,7 +108,9 @@ LevelSet segmentWall(SliceReader& reader, const SegmentationOptions& options = {
 
 /// Writes the wall as grid `wall` (level set) and, for Blender and Houdini, grid `density` (fog
 /// volume: 1 inside the solid, ramping to 0 across the band; openvdb::tools::sdfToFogVolume).
-/// Throws IoError.
-void writeWallVdb(const std::string& path, const LevelSet& wall);
+/// Lengths are in metres for voxels from 25 um up, in micrometres below (OpenVDB cannot hold
+/// smaller voxels in metres), as the grids' `length_unit_m` / `length_unit` metadata say. Returns
+/// that unit in metres. Throws IoError.
+double writeWallVdb(const std::string& path, const LevelSet& wall);
 
 }  // namespace hfdib

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "engine/Errors.h"
+#include "engine/VdbFile.h"
 #include "geometry/Triquadratic.h"
 #include "geometry/VdbAccess.h"
 
@@ -38,18 +39,27 @@ std::size_t LevelSet::activeVoxelCount() const { return impl_->grid->activeVoxel
 
 std::size_t LevelSet::memoryBytes() const { return impl_->grid->memUsage(); }
 
+openvdb::FloatGrid::Ptr fileGrid(const openvdb::FloatGrid& grid, double* unit_m) {
+  openvdb::FloatGrid::Ptr copy = grid.deepCopy();
+  const bool metres = grid.voxelSize()[0] * kGridLengthUnit_m >= kMinMetreVoxel_m;
+  const double unit = metres ? 1.0 : kGridLengthUnit_m;
+  const double factor = kGridLengthUnit_m / unit;
+  if (factor != 1.0) {
+    for (auto it = copy->tree().beginValueAll(); it; ++it) it.setValue(float(*it * factor));
+    copy->tree().root().setBackground(float(grid.background() * factor), false);
+    copy->transform().postScale(factor);
+  }
+  copy->insertMeta("length_unit_m", openvdb::DoubleMetadata(unit));
+  copy->insertMeta("length_unit", openvdb::StringMetadata(metres ? "m" : "um"));
+  if (unit_m) *unit_m = unit;
+  return copy;
+}
+
 void LevelSet::write(const std::string& path, const std::string& gridName) const {
   openvdb::initialize();
-  openvdb::FloatGrid::Ptr copy = impl_->grid->deepCopy();
+  openvdb::FloatGrid::Ptr copy = fileGrid(*impl_->grid);
   copy->setName(gridName);
-  copy->insertMeta("length_unit_m", openvdb::DoubleMetadata(kGridLengthUnit_m));
-  try {
-    openvdb::io::File file(path);
-    file.write({copy});
-    file.close();
-  } catch (const openvdb::Exception& e) {
-    throw IoError(fmt::format("cannot write level set '{}' to '{}': {}", gridName, path, e.what()));
-  }
+  writeVdbFileAtomic(path, {copy}, openvdb::MetaMap(), fmt::format("level set '{}'", gridName));
 }
 
 LevelSet LevelSet::read(const std::string& path, const std::string& gridName) {

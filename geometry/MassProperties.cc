@@ -6,7 +6,9 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "engine/Errors.h"
@@ -131,6 +133,19 @@ MassProperties computeMassProperties(const LevelSet& levelSet,
   props.inertia_m5 = second.trace() * Mat3::Identity() - second;
   principalFrame(props.inertia_m5, props.principalMoments_m5, props.principalAxes);
   return props;
+}
+
+BodyFrameError bodyFrameError(const MassProperties& mass) {
+  const Mat3& j = mass.inertia_m5;
+  BodyFrameError e;
+  e.offDiagonal =
+      std::max({std::abs(j(0, 1)), std::abs(j(0, 2)), std::abs(j(1, 2))}) / j.trace();
+  e.centroid = mass.centroid_m.norm() / std::cbrt(mass.volume_m3);
+  return e;
+}
+
+bool BodyFrameError::acceptable() const {
+  return centroid <= kBodyFrameTolerance && offDiagonal <= kBodyFrameTolerance;
 }
 
 }  // namespace hfdib

@@ -43,4 +43,17 @@ MassProperties computeMassProperties(const LevelSet& levelSet,
 /// Principal moments (ascending) and axes (columns, right-handed) of a symmetric inertia tensor.
 void principalFrame(const Mat3& inertia, Vec3& moments, Mat3& axes);
 
+/// How far mass properties are from a body frame: the centroid's distance from the origin per
+/// size (cube root of the volume) and the largest off-diagonal inertia per trace. Grid noise of
+/// the integration is ~1e-6 for the analytic shapes and ~1e-4 for resampled meshes and VDB grids;
+/// a frame rotated by 1 degree gives ~1e-2 for a rod.
+struct BodyFrameError {
+  double centroid = 0, offDiagonal = 0;
+  /// Within kBodyFrameTolerance on both: the rigid-body update may take x, y, z as the
+  /// principal axes.
+  bool acceptable() const;
+};
+inline constexpr double kBodyFrameTolerance = 1e-3;
+BodyFrameError bodyFrameError(const MassProperties& mass);
+
 }  // namespace hfdib

@@ -4,6 +4,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_mesh_to_polygon_soup.h>
@@ -82,6 +83,32 @@ bool soupToClosedMesh(std::vector<Point> points, std::vector<Polygon> polygons, 
   return true;
 }
 
+/// An open surface with holes wider than alpha is wrapped on both sides: the wrap is a hollow
+/// shell about two offsets thick, not the solid. Refused when its volume is under half (or over
+/// twice) that of the mesh with its holes capped, or, where the holes cannot be capped, when its
+/// mean thickness 2 V / A is under ten offsets.
+void refuseHollowWrap(const std::string& path, const Mesh& wrap, const std::vector<Point>& points,
+                      const std::vector<Polygon>& polygons, double offset) {
+  const double volume = PMP::volume(wrap), area = PMP::area(wrap);
+  Mesh capped;
+  MeshReport ignored;
+  std::string reason;
+  const bool canCap = soupToClosedMesh(points, polygons, true, capped, ignored, reason);
+  const double cappedVolume = canCap ? PMP::volume(capped) : 0;
+  const bool shell = canCap ? !(volume >= 0.5 * cappedVolume && volume <= 2 * cappedVolume)
+                            : !(2 * volume / area >= 10 * offset);
+  if (!shell) return;
+  throw InputError(fmt::format(
+      "mesh '{}': its alpha wrap is a hollow shell ({:.4g} cubic mesh units{}; mean thickness "
+      "{:.3g} mesh units, offset {:.3g}): the mesh has holes wider than alpha, so "
+      "the wrap followed both sides of its surface; {}",
+      path, volume,
+      canCap ? fmt::format(" against {:.4g} with the holes capped", cappedVolume) : "",
+      2 * volume / area, offset,
+      canCap ? "use repair = \"orient\" (caps the holes)"
+             : "close the mesh's holes in a mesh editor (repair = \"orient\" cannot)"));
+}
+
 TriangleMesh toTriangleMesh(const Mesh& mesh, double scale) {
   TriangleMesh out;
   std::vector<Point> points;
@@ -132,6 +159,7 @@ TriangleMesh readMeshFile(const std::string& path, const MeshImportOptions& opti
                     options.alphaRelative * diagonal, options.offsetRelative * diagonal));
     if (!CGAL::is_closed(mesh) || !PMP::is_outward_oriented(mesh))
       throw InputError(fmt::format("mesh '{}': alpha wrapping did not give a closed mesh", path));
+    refuseHollowWrap(path, mesh, points, polygons, options.offsetRelative * diagonal);
   } else {
     std::string reason;
     const bool repair = options.repair == MeshRepair::OrientAndFill;

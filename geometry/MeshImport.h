@@ -13,7 +13,9 @@ enum class MeshRepair {
   None,           // reject anything that is not closed and consistently oriented
   OrientAndFill,  // merge duplicate points, drop degenerate faces, orient, fill holes (default)
   AlphaWrap,      // replace the soup by its CGAL::alpha_wrap_3 (for meshes beyond repair:
-                  // self-intersecting, non-manifold, with gaps); the wrap is closed and oriented
+                  // self-intersecting, non-manifold, with gaps); the wrap is closed and oriented.
+                  // A wrap that is a hollow shell (an open surface wrapped on both sides) is
+                  // refused (InputError), see MeshImport.cc refuseHollowWrap.
 };
 
 struct MeshImportOptions {

@@ -8,6 +8,7 @@
 
 #include "engine/Errors.h"
 #include "geometry/BandSampling.h"
+#include "geometry/BodyFrame.h"
 #include "geometry/MeshImport.h"
 #include "geometry/VdbAccess.h"
 
@@ -45,6 +46,34 @@ MassProperties polyhedronMassProperties(const TriangleMesh& mesh) {
   principalFrame(props.inertia_m5, props.principalMoments_m5, props.principalAxes);
   return props;
 }
+
+namespace {
+
+/// Makes the level set's own centroid and principal axes the body frame (see buildMeshBody).
+void intoLevelSetFrame(MeshBody& body) {
+  const BodyFrameError e = bodyFrameError(body.resolved);
+  if (e.acceptable()) return;
+  RigidPose newToOld;  // x_old = rotation x_new + position
+  if (e.offDiagonal > kBodyFrameTolerance) {
+    const BodyFrameLevelSet reframed = toBodyFrame(body.levelSet);
+    body.levelSet = reframed.levelSet;
+    newToOld = reframed.bodyToInput;
+    body.frameRotation_rad = Eigen::AngleAxisd(newToOld.rotation).angle();
+  }
+  // Resampling (or the thin features as first resolved) leaves the centroid off: a translation
+  // of the grid moves the integrated centroid exactly.
+  const Vec3 centroid = computeMassProperties(body.levelSet).centroid_m;
+  body.levelSet = translatedLevelSet(body.levelSet, -centroid);
+  newToOld.position_m += newToOld.rotation * centroid;
+  body.frameShift_m = newToOld.position_m.norm();
+  body.resolved = computeMassProperties(body.levelSet);
+  for (Vec3& v : body.bodyMesh.vertices_m) v = newToOld.toBody(v);
+  body.bodyToMesh = RigidPose{body.bodyToMesh.rotation * newToOld.rotation,
+                              body.bodyToMesh.toWorld(newToOld.position_m)};
+  body.exact = polyhedronMassProperties(body.bodyMesh);
+}
+
+}  // namespace
 
 MeshBody buildMeshBody(const TriangleMesh& mesh, const LevelSetResolution& resolution) {
   if (mesh.triangles.empty()) throw InputError("mesh has no triangles");
@@ -92,6 +121,8 @@ MeshBody buildMeshBody(const TriangleMesh& mesh, const LevelSetResolution& resol
       adapter, *transform, band, band, openvdb::tools::DISABLE_RENORMALIZATION);
   grid->setName("mesh");
   body.levelSet = levelSetFromVdb(grid);
+  body.resolved = computeMassProperties(body.levelSet);
+  intoLevelSetFrame(body);
   return body;
 }
 

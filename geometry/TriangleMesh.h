@@ -27,6 +27,11 @@ MassProperties polyhedronMassProperties(const TriangleMesh& mesh);
 struct MeshBody {
   LevelSet levelSet;     // body frame: centred at the centroid, principal axes along x, y, z
   MassProperties exact;  // of the polyhedron, in the body frame (centroid 0, inertia diagonal)
+  MassProperties resolved;  // of the level set (what the dynamics use), in the body frame
+  /// Where the level set's own frame (thin or nearly symmetric features resolved at another
+  /// centroid or other axes than the polyhedron's) had to be taken: the shift (m) and rotation
+  /// (rad) from the polyhedron's frame; 0 when it was within kBodyFrameTolerance.
+  double frameShift_m = 0, frameRotation_rad = 0;
   /// Body frame -> the mesh's own frame (x_mesh = rotation x_body + position): where the body
   /// sits in the file's coordinates.
   RigidPose bodyToMesh;
@@ -35,7 +40,11 @@ struct MeshBody {
 
 /// Moves the mesh into its body frame (centroid and principal axes from polyhedronMassProperties,
 /// not the vertex average) and builds the level set with openvdb::tools::meshToVolume at
-/// voxel size = smallest extent of the body-frame bounding box / voxelsAcross.
+/// voxel size = smallest extent of the body-frame bounding box / voxelsAcross. If the level set's
+/// own centroid or axes then differ from the polyhedron's by more than kBodyFrameTolerance
+/// (features thinner than a voxel), the body frame becomes the level set's: resampled onto its
+/// principal axes if those are off, and shifted onto its centroid by a translation of the grid
+/// (no resampling, so the shift is exact); bodyToMesh and bodyMesh follow.
 MeshBody buildMeshBody(const TriangleMesh& mesh, const LevelSetResolution& resolution = {});
 
 }  // namespace hfdib

@@ -11,8 +11,19 @@ namespace hfdib {
 /// scale determinant is below 3e-15 (voxels under ~14 um if the unit were the metre), too coarse
 /// for colloids; in micrometres voxels down to ~1.4e-11 m work, and float distances keep 7 digits
 /// up to metre-sized walls. Grid values and grid world coordinates are therefore in um; the
-/// LevelSet API converts to metres. Files written by LevelSet::write carry the unit as metadata.
+/// LevelSet API converts to metres. Files carry their unit as metadata (fileGrid).
 inline constexpr double kGridLengthUnit_m = 1e-6;
+
+/// The smallest voxel a .vdb file stores in metres: OpenVDB (and so Houdini and Blender) refuses a
+/// transform whose scale determinant is below 3e-15, i.e. voxels under 14.4 um in metres; with a
+/// margin, files hold metres from 25 um up and micrometres below.
+inline constexpr double kMinMetreVoxel_m = 25e-6;
+
+/// A copy of a level-set grid for a .vdb file: lengths (values, background, transform) in metres
+/// when its voxel is at least kMinMetreVoxel_m, else in micrometres, with the unit as metadata
+/// (`length_unit_m`: 1 or 1e-6; `length_unit`: "m" or "um"). LevelSet::read reads either (and
+/// files without the metadata as metres). *unit_m, if given, receives the unit.
+openvdb::FloatGrid::Ptr fileGrid(const openvdb::FloatGrid& grid, double* unit_m = nullptr);
 
 struct LevelSet::Impl {
   openvdb::FloatGrid::ConstPtr grid;

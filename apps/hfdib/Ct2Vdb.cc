@@ -76,9 +76,10 @@ std::function<int()> addCt2VdbCommand(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("ct2vdb", "Convert a CT scan of a porous wall to a VDB level set");
   cmd->add_option("input", o->input,
-                  "Folder of .tif slices, a multi-page .tif, or a .mhd header with its raw file")
+                  "Folder of .tif slices, a multi-page .tif, a MetaImage .mhd/.mha or an NRRD .nhdr")
       ->required();
-  cmd->add_option("-o,--output", o->output, "Output .vdb (grids 'wall' and 'density')")
+  cmd->add_option("-o,--output", o->output, "Output .vdb (grids 'wall' and 'density'; lengths in metres for voxels from 25 um, "
+                  "in micrometres below, as metadata length_unit_m says)")
       ->required();
   cmd->add_option("--voxel-size", o->voxelSize,
                   "Voxel edge in metres (required for TIFF; overrides the .mhd spacing)")
@@ -106,13 +107,23 @@ std::function<int()> addCt2VdbCommand(CLI::App& app) {
                   "this many voxels (default 256^3; 0: full resolution)");
   return [cmd, o]() -> int {
     if (!*cmd) return -1;
-    auto reader = openVolume(o->input, o->voxelSize, o->spacingUnit);
-    if (!o->crop.empty() || o->resample > 1) {
+    // The volume as read, cropped and resampled by `factor`.
+    auto open = [&](int factor) {
+      auto reader = openVolume(o->input, o->voxelSize, o->spacingUnit);
+      if (o->crop.empty() && factor == 1) return reader;
       std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
       if (!o->crop.empty())
         for (int a = 0; a < 3; ++a) lo[a] = o->crop[a], hi[a] = o->crop[3 + a];
-      reader = cropAndResample(std::move(reader), lo, hi, o->resample);
-    }
+      return cropAndResample(std::move(reader), lo, hi, factor);
+    };
+    auto reader = open(1);
+    // A level set needs a representable voxel: 1 nm to 1 m (OpenVDB refuses a zero scale).
+    const double voxel = reader->info().voxelSize_m;
+    if (!(voxel >= 1e-9 && voxel <= 1.0))
+      throw InputError(fmt::format(
+          "'{}': voxel size {:.4g} m is outside [1e-09, 1] m; set --voxel-size (metres) or "
+          "--spacing-unit (the unit of the .mhd spacing, default 1e-3) so that it is",
+          o->input, voxel));
     SegmentationOptions seg;
     seg.threshold = o->threshold;
     seg.solidIsBright = !o->solidDark;
@@ -121,18 +132,37 @@ std::function<int()> addCt2VdbCommand(CLI::App& app) {
     seg.minClosedPoreVoxels = o->minPore;
     seg.poreSizeDistribution = !o->noPsd;
     seg.psdMaxVoxels = o->psdMaxVoxels;
+    if (o->resample > 1) {
+      // Resampling must leave the pores resolved: at least kMinPoreVoxels voxels across the
+      // mean pore chord (the mean intercept length the report gives), measured at the input's
+      // resolution in two streamed passes before the resampling.
+      constexpr double kMinPoreVoxels = 3;
+      const double chord = meanPoreChordVoxels(*reader, seg);
+      if (!(chord / o->resample >= kMinPoreVoxels)) {
+        const int largest = int(chord / kMinPoreVoxels);
+        throw InputError(fmt::format(
+            "'{}': --resample {} leaves {:.3g} voxels across the mean pore chord ({:.4g} m, "
+            "{:.3g} voxels of {:.4g} m as read); at least {} are needed: {}",
+            o->input, o->resample, chord / o->resample, chord * voxel, chord, voxel,
+            kMinPoreVoxels,
+            largest >= 2 ? fmt::format("use --resample {} or less", largest)
+                         : std::string("do not resample this scan")));
+      }
+      reader = open(o->resample);
+    }
     WallReport report;
     const LevelSet wall = segmentWall(*reader, seg, &report);
-    writeWallVdb(o->output, wall);
+    const double unit_m = writeWallVdb(o->output, wall);
     const auto& d = report.info.dims;
     logger().info("{}: {} x {} x {} voxels of {:.4g} m, threshold {}{}; porosity {:.4f} (voxels) "
                   "{:.4f} (level set); specific surface {:.4g} 1/m; mean pore chord {:.4g} m; {} "
-                  "islands and {} closed pores removed; {:.2f} s -> {}",
+                  "islands and {} closed pores removed; {:.2f} s -> {} (lengths in {})",
                   o->input, d[0], d[1], d[2], report.info.voxelSize_m, report.threshold,
                   report.otsu ? " (Otsu)" : "", report.porosityVoxels, report.porosityLevelSet,
                   report.specificSurface_per_m, report.meanPoreChord_m, report.islandsRemoved,
-                  report.poresFilled,
-                  report.seconds, o->output);
+                  report.poresFilled, report.seconds, o->output,
+                  unit_m == 1.0 ? "m" : "um: OpenVDB holds voxels under 25 um only in a smaller "
+                                        "unit; metadata length_unit_m = 1e-06");
     const PoreSizeDistribution& p = report.poreSizes;
     if (p.computed)
       logger().info("pore sizes (local thickness, volume weighted) on {} x {} x {} voxels of "

@@ -17,23 +17,18 @@ namespace {
 /// principal axes. Not the sorted principal moments: an analytic shape keeps its natural frame
 /// (a spherocylinder's axis is z, its smallest moment), so sorting would give a rod the axial
 /// moment about a transverse axis (16 x too small at aspect ratio 5). A level set whose inertia
-/// is not diagonal, or whose centroid is off the origin, is not in its body frame: refused.
+/// is not diagonal, or whose centroid is off the origin, is not in its body frame: refused (case
+/// files never get here: DemCase re-frames a mesh whose resolved level set drifted).
 Vec3 bodyFrameMoments(const std::string& name, const MassProperties& mass) {
-  const Mat3& j = mass.inertia_m5;
-  const double scale = j.trace();
-  // Grid noise of the integration is ~1e-6 of the trace for the analytic shapes (symmetric about
-  // the origin) and ~1e-4 for resampled meshes and VDB grids; a frame rotated by 1 degree gives
-  // ~1e-2 for a rod.
-  const double offDiagonal = std::max({std::abs(j(0, 1)), std::abs(j(0, 2)), std::abs(j(1, 2))});
-  const double size = std::cbrt(mass.volume_m3);
-  if (!(offDiagonal <= 1e-3 * scale) || !(mass.centroid_m.norm() <= 1e-3 * size))
+  const BodyFrameError e = bodyFrameError(mass);
+  if (!e.acceptable())
     throw InputError(fmt::format(
-        "shape '{}': the level set is not in its body frame (centroid ({:.3g}, {:.3g}, {:.3g}) m, "
-        "largest off-diagonal inertia {:.3g} of the trace; allowed: 1e-3 of the size and of the "
-        "trace). Move it to the centroid and principal axes first (geometry's toBodyFrame).",
-        name, mass.centroid_m.x(), mass.centroid_m.y(), mass.centroid_m.z(),
-        offDiagonal / scale));
-  return j.diagonal();
+        "shape '{}': the level set is not in its body frame (centroid ({:.3g}, {:.3g}, {:.3g}) m "
+        "= {:.3g} of the size, largest off-diagonal inertia {:.3g} of the trace; allowed: {}). "
+        "Resample it with geometry's toBodyFrame first.",
+        name, mass.centroid_m.x(), mass.centroid_m.y(), mass.centroid_m.z(), e.centroid,
+        e.offDiagonal, kBodyFrameTolerance));
+  return mass.inertia_m5.diagonal();
 }
 
 }  // namespace

@@ -97,11 +97,13 @@ void declareShape(ParameterSet& p) {
   s.declareChoice("repair", "orient", {"none", "orient", "alpha_wrap"},
                   "mesh: 'none' rejects an open or inconsistently oriented mesh, 'orient' merges, "
                   "orients and fills holes, 'alpha_wrap' wraps a broken mesh (inflates it by ~3e-4 "
-                  "of the diagonal).");
+                  "of the diagonal; a wrap that comes out hollow, an open surface wrapped on both "
+                  "sides, is refused).");
   s.declareString("grid", "", "vdb: name of the level-set grid in the file.");
   s.declareReal("voxels_across", 16, 4, 512, "-",
                 "Level-set voxels across the smallest dimension (not vdb: its voxels are kept; "
-                "not coupled runs: their level sets have voxel h/2 of the fluid cell h).");
+                "not coupled runs: their level sets have voxel h/2 of the fluid cell h). A mesh "
+                "whose level set holds a volume more than 1 % off the mesh's gets a warning.");
   s.declareReal("contact_spacing", 0.0625, 0.01, 1.0, "-",
                 "Spacing of the surface contact points, as a fraction of the smallest "
                 "dimension (1/16: R/8 for a sphere, the validated default of docs/DEM.md).");

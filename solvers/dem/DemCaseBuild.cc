@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 
 #include "engine/Errors.h"
@@ -146,7 +147,30 @@ struct DemCase::Builder {
     for (const Vec3& v : body.bodyMesh.vertices_m) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
     const double smallest = (hi - lo).minCoeff();
     if (resolution) body = buildMeshBody(mesh, resolution(smallest));
-    return {body.levelSet, smallest};
+    return {resolvedMeshLevelSet(name, body, smallest / body.levelSet.voxelSize()), smallest};
+  }
+
+  /// The mesh's level set, checked against the exact polyhedron: a volume off by more than
+  /// kMeshVolumeWarning is reported (features thinner than a few voxels are lost or thickened),
+  /// and so is a body frame that had to follow the level set (buildMeshBody).
+  LevelSet resolvedMeshLevelSet(const std::string& name, const MeshBody& body,
+                                double voxelsAcross) const {
+    constexpr double kMeshVolumeWarning = 0.01;
+    const double off = body.resolved.volume_m3 / body.exact.volume_m3 - 1;
+    if (std::abs(off) > kMeshVolumeWarning)
+      logger().warn(
+          "shape.{}: the level set at {:.3g} voxels across holds {:.4g} m^3, {:+.2f} % off the "
+          "mesh's {:.4g} m^3 (more than {} %: features thinner than a few voxels are lost or "
+          "thickened); raise shape.{}.voxels_across for the mass and the contacts to follow the "
+          "mesh",
+          name, voxelsAcross, body.resolved.volume_m3, 100 * off, body.exact.volume_m3,
+          100 * kMeshVolumeWarning, name);
+    if (body.frameShift_m > 0 || body.frameRotation_rad > 0)
+      logger().info(
+          "shape.{}: the level set's centroid or axes drifted from the mesh's at {:.3g} voxels "
+          "across; moved into its own body frame (shift {:.3g} m, rotation {:.3g} rad)",
+          name, voxelsAcross, body.frameShift_m, body.frameRotation_rad);
+    return body.levelSet;
   }
 
   /// The analytic shape's resolution: voxels_across (dry DEM) or the coupling's, with a band
@@ -341,17 +365,26 @@ void DemCase::Builder::checkInitialOverlaps() {
   double worst = -1;
   std::string worstText, worstWhere;
   int offending = 0;
+  // A region's overlap comes from level-set distances, which stop at the band: a deeper overlap
+  // reads about the band. Then `deeper` (if given) measures how far the body must move to clear;
+  // where nothing does (a level-set wall), the report says "at least".
   auto consider = [&](const std::vector<ContactRegion>& regions, double rSmall, int i,
-                      const std::string& b) {
+                      const std::string& b, double band,
+                      const std::function<double(const ContactRegion&)>& deeper) {
     const std::string& a = c.info_[i].name;
     for (const ContactRegion& r : regions) {
-      const double ratio = r.overlap / rSmall;
+      double overlap = r.overlap;
+      // A pair's overlap is the mean of two depths, either of which may be clamped.
+      const bool clamped = overlap >= (deeper ? 0.4 : 0.9) * band;
+      if (deeper && clamped) overlap = std::max(overlap, deeper(r));
+      const double ratio = overlap / rSmall;
       if (ratio <= tolerance) continue;
       ++offending;
       if (ratio > worst)
-        worst = ratio, worstWhere = c.info_[i].where, worstText = fmt::format("{} and {} overlap by {:.4g} m ({:.4g} of the "
-                                               "smaller bounding radius)",
-                                               a, b, r.overlap, ratio);
+        worst = ratio, worstWhere = c.info_[i].where,
+        worstText = fmt::format("{} and {} overlap by {}{:.4g} m ({:.4g} of the smaller bounding "
+                                "radius)",
+                                a, b, clamped && !deeper ? "at least " : "", overlap, ratio);
     }
   };
   std::vector<Eigen::Vector3d> centres;
@@ -362,8 +395,15 @@ void DemCase::Builder::checkInitialOverlaps() {
   }
   for (const CandidatePair& q : findPairs(centres, radii, 0, periodicBox())) {
     if (!bodies[q.i].movesFreely() && !bodies[q.j].movesFreely()) continue;
-    consider(contactBodyBody(placed(q.i, Vec3::Zero()), placed(q.j, q.shift), npo),
-             std::min(radii[q.i], radii[q.j]), q.i, c.info_[q.j].name);
+    const PlacedBody a = placed(q.i, Vec3::Zero()), b = placed(q.j, q.shift);
+    consider(contactBodyBody(a, b, npo), std::min(radii[q.i], radii[q.j]), q.i,
+             c.info_[q.j].name,
+             std::min(a.shape->levelSet.halfWidth(), b.shape->levelSet.halfWidth()),
+             [&](const ContactRegion& r) {
+               // Either way along the normal (a deep overlap's normal may point either way).
+               return std::min(clearanceAlong(a, b, -r.normal, r.overlap, npo),
+                               clearanceAlong(a, b, r.normal, r.overlap, npo));
+             });
   }
   std::vector<std::unique_ptr<LevelSetSampler>> wallSamplers;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -376,11 +416,11 @@ void DemCase::Builder::checkInitialOverlaps() {
         if (wall.normal.dot(centres[i] - wall.point) > radii[i] + spacing) continue;
         const DistanceField plane(wall.normal, wall.point);
         consider(contactBodyWall(placed(int(i), Vec3::Zero()), plane, npo), radii[i], int(i),
-                 c.wallNames_[w]);
+                 c.wallNames_[w], 1e300, nullptr);  // a plane's distance is exact
       } else {
         const DistanceField field(*wallSamplers.back(), wall.pose, wall.levelSet.voxelSize());
         consider(contactBodyWall(placed(int(i), Vec3::Zero()), field, npo), radii[i], int(i),
-                 c.wallNames_[w]);
+                 c.wallNames_[w], wall.levelSet.halfWidth(), nullptr);
       }
     }
   }

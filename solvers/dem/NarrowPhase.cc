@@ -407,4 +407,27 @@ std::vector<ContactRegion> contactSpherePlane(const Vec3& centre, double radius,
   return {c};
 }
 
+double clearanceAlong(const PlacedBody& a, const PlacedBody& b, const Vec3& direction,
+                      double start, const NarrowPhaseOptions& options) {
+  auto overlapsAt = [&](double shift) {
+    PlacedBody moved = a;
+    moved.pose.position_m += shift * direction;
+    for (const ContactRegion& r : contactBodyBody(moved, b, options))
+      if (r.overlap > 0) return true;
+    return false;
+  };
+  const double reach = 2 * (a.shape->boundingRadius + b.shape->boundingRadius);
+  double lo = 0, hi = std::max(start, 1e-12);
+  while (overlapsAt(hi)) {
+    lo = hi;
+    hi *= 2;
+    if (hi > reach) return reach;  // apart beyond both bounding spheres
+  }
+  while (hi - lo > 1e-3 * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (overlapsAt(mid) ? lo : hi) = mid;
+  }
+  return hi;
+}
+
 }  // namespace hfdib::dem

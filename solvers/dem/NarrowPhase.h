@@ -102,4 +102,13 @@ std::vector<ContactRegion> contactBodyWall(const PlacedBody& a, const DistanceFi
 std::vector<ContactRegion> contactBodyBody(const PlacedBody& a, const PlacedBody& b,
                                            const NarrowPhaseOptions& options);
 
+/// How far A must move along `direction` (a unit vector) to stop overlapping B: the smallest
+/// shift after which contactBodyBody finds no penetrating region, by doubling from `start` and
+/// bisecting to 1e-3 of the result. The level sets' distance stops at their band, so a deep
+/// overlap reads about the band; this measures it. For reports (the initial-overlap check), not
+/// for forces.
+double clearanceAlong(const PlacedBody& a, const PlacedBody& b, const Vec3& direction,
+                      double start, const NarrowPhaseOptions& options);
+
+
 }  // namespace hfdib::dem

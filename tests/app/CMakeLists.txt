@@ -15,6 +15,8 @@ hfdib_app_test(print_defaults 0 "\\[boundary.y_max\\]" --print-defaults)
 hfdib_app_test(tiny_cavity 0 "done: 20 steps" run ${CASES}/tiny_cavity.toml -o @OUT@ --threads 1)
 hfdib_app_test(dry_run 0 "dry run: case is valid" run ${CASES}/tiny_cavity.toml -o @OUT@ --dry-run)
 hfdib_app_test(set_override 0 "done: 5 steps" run ${CASES}/tiny_cavity.toml -o @OUT@ --set time.max_steps=5)
+# The ETA counts to time.max_steps when it stops the run before time.end.
+hfdib_app_test(eta_max_steps 0 "step +20 .*ETA 0\\.0s" run ${CASES}/tiny_cavity.toml -o @OUT@ --set time.end=1000 --set time.max_steps=20 --set output.progress_every=10)
 hfdib_app_test(missing_file 2 "cannot open case file '.*nonexistent.toml'" run ${CASES}/nonexistent.toml -o @OUT@)
 hfdib_app_test(malformed 2 "malformed.toml:3: malformed TOML" run ${CASES}/malformed.toml -o @OUT@)
 hfdib_app_test(unknown_key 2 "unknown key 'fluid.viscosty' \\(did you mean 'fluid.viscosity'\\?\\)" run ${CASES}/unknown_key.toml -o @OUT@)
@@ -50,6 +52,24 @@ add_test(NAME app_ct2vdb COMMAND bash -c "set -e; rm -rf ${OUT}/ct; python3 ${CM
   test -s ${OUT}/ct/wall.vdb; grep -q 'pore sizes (local thickness' ${OUT}/ct/log.txt; \
   python3 -c \"import json,sys; r=json.load(open(sys.argv[1])); p=r['pore_size_distribution']; assert p['computed'] and 80e-6 < p['d50_m'] < 130e-6 and p['percolation_diameter_m'][2] > 0 and p['percolation_diameter_m'][0] == 0, p\" ${OUT}/ct/report.json; grep -Eq 'porosity 0\\.(19|20)[0-9]* \\(voxels\\)' ${OUT}/ct/log.txt;   ${HFDIB_BIN} ct2vdb ${OUT}/ct/wall.nhdr -o ${OUT}/ct/wall_nrrd.vdb 2>&1 | tee ${OUT}/ct/log_nrrd.txt;   p=$(grep -oE 'porosity [0-9.]+ \\(voxels\\)' ${OUT}/ct/log.txt); grep -q \"$p\" ${OUT}/ct/log_nrrd.txt;   grep -q '24 x 24 x 24 voxels of 1e-05 m' ${OUT}/ct/log_nrrd.txt")
 set_tests_properties(app_ct2vdb PROPERTIES LABELS app TIMEOUT 120)
+# Every header layout gives the raw scan's porosity; headers that cannot be read are refused by key.
+add_test(NAME app_ct2vdb_header_layouts COMMAND bash -c "set -e; p=$(grep -oE 'porosity [0-9.]+ \\(voxels\\)' ${OUT}/ct/log.txt); \
+  for f in wall_headersize.mhd wall_tail.mhd wall_zlib.mhd wall_local.mha wall_gzip.nhdr; do \
+    ${HFDIB_BIN} ct2vdb ${OUT}/ct/$f -o ${OUT}/ct/$f.vdb --no-psd 2>&1 | tee ${OUT}/ct/log_$f.txt; \
+    grep -q \"$p\" ${OUT}/ct/log_$f.txt; grep -q '24 x 24 x 24 voxels of 1e-05 m' ${OUT}/ct/log_$f.txt; done")
+set_tests_properties(app_ct2vdb_header_layouts PROPERTIES LABELS app TIMEOUT 120 DEPENDS app_ct2vdb)
+foreach(bad IN ITEMS "truncated_zlib|compressed data end after [0-9]+ of the 13824 bytes"
+    "channels|ElementNumberOfChannels = 3 is not supported"
+    "rotated|TransformMatrix = 0 1 0 1 0 0 0 0 1 is not the identity"
+    "fractional|DimSize '24 24 23.5' must be three whole numbers"
+    "no_headersize|13888 bytes \\(too long: if the data follow a header, set HeaderSize")
+  string(FIND "${bad}" "|" bar)
+  string(SUBSTRING "${bad}" 0 ${bar} name)
+  math(EXPR bar "${bar} + 1")
+  string(SUBSTRING "${bad}" ${bar} -1 message)
+  hfdib_app_test(ct2vdb_bad_${name} 2 "${message}" ct2vdb ${OUT}/ct/bad_${name}.mhd -o @OUT@.vdb)
+  set_tests_properties(app_ct2vdb_bad_${name} PROPERTIES DEPENDS app_ct2vdb)
+endforeach()
 hfdib_app_test(ct2vdb_missing 4 "cannot open|does not exist|not found" ct2vdb ${OUT}/nonexistent.mhd -o ${OUT}/x.vdb)
 hfdib_app_test(ct2vdb_no_output 2 "output" ct2vdb ${OUT}/nonexistent.mhd)
 
@@ -88,6 +108,15 @@ add_test(NAME app_synthwall_ct2vdb COMMAND bash -c "set -e; rm -rf ${OUT}/sw; mk
 set_tests_properties(app_synthwall_ct2vdb PROPERTIES LABELS app TIMEOUT 120)
 hfdib_app_test(synthwall_bad_porosity 2 "porosity" synthwall -o ${OUT}/x.tif --porosity 1.5)
 hfdib_app_test(ct2vdb_crop_resample 0 "32 x 32 x 32 voxels of 2e-06 m" ct2vdb ${PROJECT_SOURCE_DIR}/assets/ct/cordierite_200_12.tif --voxel-size 1e-6 --crop 8 8 8 72 72 72 --resample 2 -o @OUT@.vdb)
+# A .vdb holds metres from 25 um voxels up (micrometres below, as the log and metadata say).
+hfdib_app_test(ct2vdb_metres 0 "voxels of 3e-05 m.*\\(lengths in m\\)" ct2vdb ${PROJECT_SOURCE_DIR}/assets/ct/cordierite_200_12.tif --voxel-size 3e-5 --no-psd -o @OUT@.vdb)
+hfdib_app_test(ct2vdb_micrometres 0 "\\(lengths in um: OpenVDB holds voxels under 25 um only in a smaller unit" ct2vdb ${PROJECT_SOURCE_DIR}/assets/ct/cordierite_200_12.tif --voxel-size 1e-6 --no-psd -o @OUT@.vdb)
+# Resampling that leaves the pores under 3 voxels across is refused.
+hfdib_app_test(ct2vdb_resample_unresolved 2 "--resample 16 leaves [0-9.]+ voxels across the mean pore chord \\([0-9.e-]+ m, [0-9.]+ voxels of 1e-06 m as read\\); at least 3 are needed: use --resample [0-9]+ or less" ct2vdb ${PROJECT_SOURCE_DIR}/assets/ct/cordierite_200_12.tif --voxel-size 1e-6 --resample 16 --no-psd -o @OUT@.vdb)
+hfdib_app_test(ct2vdb_tiny_voxel 2 "voxel size 1e-12 m is outside \\[1e-09, 1\\] m; set --voxel-size" ct2vdb ${PROJECT_SOURCE_DIR}/assets/ct/cordierite_200_12.tif --voxel-size 1e-12 -o @OUT@.vdb)
+hfdib_app_test(ct2vdb_tiny_spacing_unit 2 "voxel size .* m is outside \\[1e-09, 1\\] m" ct2vdb ${OUT}/ct/wall.mhd --spacing-unit 1e-15 -o @OUT@.vdb)
+set_tests_properties(app_ct2vdb_tiny_spacing_unit PROPERTIES DEPENDS app_ct2vdb)
+hfdib_app_test(ct2vdb_not_a_tiff 2 "not_a_tiff.tif' is not a TIFF file" ct2vdb ${CASES}/not_a_tiff.tif --voxel-size 1e-6 -o @OUT@.vdb)
 hfdib_app_test(ct2vdb_bad_crop 2 "crop .* outside the volume" ct2vdb ${PROJECT_SOURCE_DIR}/assets/ct/cordierite_200_12.tif --voxel-size 1e-6 --crop 0 0 0 200 10 10 -o @OUT@.vdb)
 
 # Pore-size distribution switched off; --psd-max-voxels coarsens (24^3 -> 12^3 at 2e-05 m).
@@ -132,12 +161,25 @@ hfdib_app_test(dem_lens_lines 0 "done: [0-9]+ steps, t = 0.12 s" run ${CASES}/de
 hfdib_app_test(dem_lens_lines_too_few 2 "dem.lens_lines = 2: allowed 0 \\(off\\) or 4 to 64" run ${CASES}/dem_drop.toml -o @OUT@ --set dem.lens_lines=2)
 hfdib_app_test(coupled_fixed_core 0 "coupling: 4088 fluid cells; the cores of the fixed bodies are left out" run ${CASES}/coupled_tiny.toml -o @OUT@ --set body.ball.kind=fixed)
 hfdib_app_test(dem_mesh_and_box 0 "done: [0-9]+ steps, t = 0.03 s" run ${CASES}/dem_mesh.toml -o @OUT@)
+# A mesh with a fin thinner than a voxel: the lost volume is reported with the key to raise, the
+# drifted level set is moved into its own body frame, and the drop does not gain energy.
+hfdib_app_test(dem_mesh_thin_volume 0 "shape.fin: the level set at 6 voxels across holds .* m\\^3, \\+1\\.[0-9]+ % off the mesh's .*raise shape.fin.voxels_across" run ${CASES}/dem_mesh_drop.toml -o @OUT@ --dry-run)
+hfdib_app_test(dem_mesh_reframed 0 "shape.fin: the level set's centroid or axes drifted from the mesh's at 6 voxels across; moved into its own body frame \\(shift [0-9.e-]+ m" run ${CASES}/dem_mesh_drop.toml -o @OUT@ --dry-run)
+add_test(NAME app_dem_mesh_drop_energy COMMAND bash -c "set -e; rm -rf ${OUT}/dem_mesh_drop; \
+  ${HFDIB_BIN} run ${CASES}/dem_mesh_drop.toml -o ${OUT}/dem_mesh_drop --threads 1; \
+  python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_energy.py ${OUT}/dem_mesh_drop 0.005")
+set_tests_properties(app_dem_mesh_drop_energy PROPERTIES LABELS app TIMEOUT 120)
+# An open mesh whose alpha wrap is a hollow shell is refused (capping the holes works).
+hfdib_app_test(dem_alpha_wrap_shell 2 "open_cup.obj': its alpha wrap is a hollow shell .* use repair = \"orient\"" run ${CASES}/dem_mesh_drop.toml -o @OUT@ --dry-run --set shape.fin.file=open_cup.obj --set shape.fin.repair=alpha_wrap)
+hfdib_app_test(dem_open_mesh_capped 0 "shape.fin: filled 1 hole" run ${CASES}/dem_mesh_drop.toml -o @OUT@ --dry-run --set shape.fin.file=open_cup.obj)
 hfdib_app_test(dem_missing_shape 2 "key 'body.ball.shape' = \"rod\": no table \\[shape.rod\\] in the case \\(its \\[shape.NAME\\] tables: ball\\)" run ${CASES}/dem_drop.toml -o @OUT@ --set body.ball.shape=rod)
 hfdib_app_test(dem_missing_material 2 "key 'body.ball.material' = \"steel\": no table \\[material.steel\\]" run ${CASES}/dem_drop.toml -o @OUT@ --set body.ball.material=steel)
 hfdib_app_test(dem_zero_density 2 "key 'material.rubber.density' = 0 is out of range; allowed: \\[1e-06, 1000000\\]" run ${CASES}/dem_drop.toml -o @OUT@ --set material.rubber.density=0)
 hfdib_app_test(dem_zero_radius 2 "dem_drop.toml:[0-9]+: \\[shape.ball\\] \\(kind = \"sphere\"\\): sphere: radius must be" run ${CASES}/dem_drop.toml -o @OUT@ --set shape.ball.radius=0)
 hfdib_app_test(dem_missing_mesh 2 "key 'shape.ball.file' = \"nonexistent.stl\": no such file" run ${CASES}/dem_drop.toml -o @OUT@ --set shape.ball.kind=mesh --set shape.ball.file=nonexistent.stl)
 hfdib_app_test(dem_overlap_pair 2 "dem_overlap.toml:[0-9]+: initial overlap: body.left and body.right overlap by 0.001 m \\(0.19[0-9]* of the smaller bounding radius\\); dem.overlap_tolerance = 0.01" run ${CASES}/dem_overlap.toml -o @OUT@)
+# A deep overlap (beyond the level sets' band) reads the distance to clear, not the band.
+hfdib_app_test(dem_overlap_deep 2 "body.left and body.right overlap by 0.00(79|8)[0-9]* m" run ${CASES}/dem_overlap.toml -o @OUT@ --set body.right.position=[0.002,0,0])
 hfdib_app_test(dem_overlap_wall 2 "initial overlap: body.ball and wall.floor overlap by 0.001 m" run ${CASES}/dem_drop.toml -o @OUT@ --set body.ball.position=[0,0,0.004])
 hfdib_app_test(dem_step_above_stable 2 "key 'dem.time_step' = 0.001 s is above the stable DEM step 3.4[0-9]*e-05 s" run ${CASES}/dem_drop.toml -o @OUT@ --set dem.time_step=1e-3)
 hfdib_app_test(dem_pour_does_not_fit 2 "dem_pour_too_many.toml:[0-9]+: pour.heap: only [0-9]+ of 500 bodies fitted" run ${CASES}/dem_pour_too_many.toml -o @OUT@)

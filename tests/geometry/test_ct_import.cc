@@ -11,10 +11,12 @@
 #include <fstream>
 #include <functional>
 #include <numbers>
+#include <tuple>
 #include <vector>
 
 #include "engine/Errors.h"
 #include "geometry/CtImport.h"
+#include "geometry/MassProperties.h"
 #include "tests/support/ValidationSummary.h"
 
 namespace hfdib {
@@ -172,6 +174,36 @@ TEST(GeometryCtUnit, IslandsRemovedClosedPoresFilledAndVdbWritten) {
   EXPECT_NO_THROW(LevelSet::read(path, "wall"));
 }
 
+TEST(GeometryCtUnit, WallVdbLengthsInMetresWhereOpenVdbAllows) {
+  // Voxels from 25 um up are stored in metres (what Houdini, Blender and vdb_print read as the
+  // size); smaller ones in micrometres, as the metadata say. Both read back to the same wall.
+  const Scan scan;
+  const std::string folder = dir("units");
+  writeMhd(scan, folder, "MET_UCHAR", 0);
+  for (const auto& [voxel, fileVoxel, unit] :
+       {std::tuple{1e-4, 1e-4, "m"}, std::tuple{1e-5, 10.0, "um"}}) {
+    auto reader = openVolume(folder + "/scan.mhd", voxel);
+    const LevelSet wall = segmentWall(*reader);
+    const std::string path = fmt::format("{}/wall_{}.vdb", folder, unit);
+    EXPECT_DOUBLE_EQ(writeWallVdb(path, wall), std::string(unit) == "m" ? 1.0 : 1e-6);
+    openvdb::initialize();
+    openvdb::io::File file(path);
+    file.open();
+    for (const char* name : {"wall", "density"}) {
+      auto grid = file.readGrid(name);
+      EXPECT_NEAR(grid->voxelSize()[0], fileVoxel, 1e-9 * fileVoxel) << name;
+      EXPECT_EQ(grid->metaValue<std::string>("length_unit"), unit) << name;
+    }
+    auto levelSet = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("wall"));
+    file.close();
+    EXPECT_NEAR(levelSet->background(), 3 * fileVoxel, 1e-6 * fileVoxel);  // 3-voxel band
+    const LevelSet back = LevelSet::read(path, "wall");
+    EXPECT_NEAR(back.voxelSize(), voxel, 1e-12 * voxel);
+    EXPECT_NEAR(computeMassProperties(back).volume_m3, computeMassProperties(wall).volume_m3,
+                1e-5 * computeMassProperties(wall).volume_m3);
+  }
+}
+
 TEST(GeometryCtUnit, BadInputsAreInputErrors) {
   const Scan scan;
   const std::string truncated = dir("truncated"), longer = dir("longer"), floaty = dir("float");
@@ -187,7 +219,7 @@ TEST(GeometryCtUnit, BadInputsAreInputErrors) {
     return std::string("no error");
   };
   EXPECT_NE(message(truncated + "/scan.mhd").find("truncated"), std::string::npos);
-  EXPECT_NE(message(longer + "/scan.mhd").find("disagree"), std::string::npos);
+  EXPECT_NE(message(longer + "/scan.mhd").find("too long"), std::string::npos);
   EXPECT_NE(message(floaty + "/scan.mhd").find("unsupported ElementType"), std::string::npos);
   const std::string mixed = dir("mixed");
   writeTiff(scan, mixed, true, 5);
