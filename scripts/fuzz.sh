@@ -3,7 +3,7 @@
 # CT readers (TIFF, .mhd + raw, .nhdr), the mesh importer (STL, OBJ), the .vdb reader and the
 # checkpoint reader, built with clang, AddressSanitizer and UndefinedBehaviorSanitizer.
 #   scripts/fuzz.sh SECONDS [TARGET ...]   fuzz each target SECONDS (default 600), two at a time,
-#                                          growing tests/fuzz/corpus/TARGET; crashes in build-fuzz/
+#                                          growing tests/fuzz/corpus/TARGET; crashes in build-asan/crashes/
 #   scripts/fuzz.sh replay                 run every target once over its committed corpus (CI)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,9 +11,8 @@ what=${1:-600}
 shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(case ct mesh vdb checkpoint)
-dir=build-fuzz
-CC=clang CXX=clang++ cmake -S . -B $dir -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DHFDIB_BUILD_FUZZERS=ON -DHFDIB_BUILD_TESTS=OFF -DHFDIB_BUILD_BENCHMARKS=OFF > /dev/null
+dir=build-asan  # shared with scripts/sanitize.sh
+./scripts/configure_asan.sh $dir
 cmake --build $dir -j2 $(printf -- '--target fuzz_%s ' "${targets[@]}")
 export ASAN_OPTIONS="detect_leaks=0"  # third-party caches (OpenVDB, HDF5) live to the exit
 corpus=tests/fuzz/corpus

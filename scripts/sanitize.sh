@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The sanitizer builds (docs/RUNS.md, "Sanitizers"):
-#   scripts/sanitize.sh           AddressSanitizer + UndefinedBehaviorSanitizer: build-asan/, then
-#                                 the unit and app tiers under them
+#   scripts/sanitize.sh           AddressSanitizer + UndefinedBehaviorSanitizer (clang): build-asan/,
+#                                 then the unit and app tiers under them
 #   scripts/sanitize.sh thread    ThreadSanitizer: build-tsan/, then one fluid, one DEM and one
 #                                 coupled case through the binary on 2 threads
 # Any report fails the run (halt_on_error). Needs the dependencies of scripts/build.sh.
@@ -21,9 +21,10 @@ if [ "$mode" = thread ]; then
   $bin run tests/app/cases/coupled_tiny.toml -o $out/coupled --threads 2
   echo "ThreadSanitizer: no report on the fluid, DEM and coupled cases"
 else
+  # One clang build serves this and scripts/fuzz.sh (HFDIB_BUILD_FUZZERS instruments everything
+  # with address,undefined and coverage, and adds the fuzz targets).
   dir=build-asan
-  cmake -S . -B $dir -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHFDIB_SANITIZE=address,undefined \
-    -DHFDIB_BUILD_BENCHMARKS=OFF > /dev/null
+  ./scripts/configure_asan.sh $dir
   cmake --build $dir -j2
   export ASAN_OPTIONS="halt_on_error=1 detect_leaks=1 abort_on_error=1"
   export UBSAN_OPTIONS="halt_on_error=1 print_stacktrace=1"
