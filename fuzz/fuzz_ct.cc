@@ -1,6 +1,7 @@
 // Fuzz target: the CT readers. The first byte picks the format (TIFF, .mhd header with a raw
-// file, detached NRRD header .nhdr); the rest is the file (for the headers: the header text,
-// whose data file is a fixed 8 x 8 x 8 raw volume next to it, `volume.raw`).
+// file, detached NRRD header .nhdr, .mha with its data inside); the rest is the file (for the
+// detached headers: the header text, whose data file may be a fixed 8 x 8 x 8 raw volume next to
+// it, `volume.raw`).
 #include <fstream>
 #include <vector>
 
@@ -12,8 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static bool once = (fuzz::quiet(), true);
   (void)once;
   if (size < 1) return 0;
-  static const char* kSuffix[3] = {".tif", ".mhd", ".nhdr"};
-  const int format = data[0] % 3;
+  static const char* kSuffix[4] = {".tif", ".mhd", ".nhdr", ".mha"};
+  const int format = data[0] % 4;
   {
     std::ofstream raw(fuzz::scratch() + "/volume.raw", std::ios::binary);
     const std::vector<char> voxels(8 * 8 * 8 * 2, 7);

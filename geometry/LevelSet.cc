@@ -5,6 +5,8 @@
 #include <openvdb/tools/Interpolation.h>
 
 #include <cmath>
+#include <cstdint>
+#include <fstream>
 
 #include "engine/Errors.h"
 #include "engine/VdbFile.h"
@@ -62,8 +64,68 @@ void LevelSet::write(const std::string& path, const std::string& gridName) const
   writeVdbFileAtomic(path, {copy}, openvdb::MetaMap(), fmt::format("level set '{}'", gridName));
 }
 
+namespace {
+
+/// OpenVDB allocates every length-prefixed string of a file's header (metadata names, types and
+/// values; grid names and types) at the length the file claims, so a corrupt file can ask for
+/// gigabytes before anything is checked. Walks the header as io::File does (file versions 222
+/// on) and refuses a length beyond the file's end.
+void checkVdbHeaderLengths(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;  // OpenVDB names the error
+  in.seekg(0, std::ios::end);
+  const std::uint64_t size = std::uint64_t(in.tellg());
+  in.seekg(0);
+  auto bad = [&](const std::string& what) {
+    return InputError(fmt::format("'{}' is not a valid .vdb file ({})", path, what));
+  };
+  auto u32 = [&] {
+    std::uint32_t v = 0;
+    in.read(reinterpret_cast<char*>(&v), 4);
+    if (!in) throw bad("truncated header");
+    return v;
+  };
+  auto skip = [&](std::uint64_t n, const char* what) {
+    const std::uint64_t at = std::uint64_t(in.tellg());
+    if (n > size - at) throw bad(fmt::format("{} of {} bytes beyond the file's end", what, n));
+    in.seekg(std::streamoff(at + n));
+  };
+  std::int64_t magic = 0;
+  in.read(reinterpret_cast<char*>(&magic), 8);
+  if (!in || magic != std::int64_t(openvdb::OPENVDB_MAGIC)) return;  // OpenVDB says what it is
+  // Versions 222 on (OpenVDB 3 and later) share this layout; older files are refused.
+  const std::uint32_t version = u32();
+  if (version < 222)
+    throw bad(fmt::format("file version {}; versions 222 and later (OpenVDB 3 on) are read",
+                          version));
+  skip(4 + 4, "library version");
+  char offsets = 0;
+  in.read(&offsets, 1);
+  if (!in || !offsets) throw bad("grids without offsets (not written by OpenVDB 3 or later)");
+  skip(36, "UUID");
+  for (std::uint32_t n = u32(), i = 0; i < n; ++i) {  // file metadata
+    skip(u32(), "metadata name");
+    skip(u32(), "metadata type");
+    skip(u32(), "metadata value");
+  }
+  const std::uint32_t grids = u32();
+  for (std::uint32_t i = 0; i < grids; ++i) {
+    skip(u32(), "grid name");
+    skip(u32(), "grid type");
+    skip(u32(), "grid instance parent");
+    std::int64_t offsets[3] = {0, 0, 0};  // the grid's start, its blocks, its end
+    in.read(reinterpret_cast<char*>(offsets), sizeof(offsets));
+    if (!in || offsets[2] < 0 || std::uint64_t(offsets[2]) > size)
+      throw bad("grid offsets beyond the file's end");
+    in.seekg(std::streamoff(offsets[2]));  // the next descriptor follows the grid's data
+  }
+}
+
+}  // namespace
+
 LevelSet LevelSet::read(const std::string& path, const std::string& gridName) {
   openvdb::initialize();
+  checkVdbHeaderLengths(path);
   openvdb::GridBase::Ptr base;
   try {
     openvdb::io::File file(path);
@@ -91,6 +153,7 @@ LevelSet LevelSet::read(const std::string& path, const std::string& gridName) {
     for (auto it = grid->tree().beginValueAll(); it; ++it) it.setValue(float(*it * factor));
     grid->tree().root().setBackground(float(grid->background() * factor), false);
     grid->transform().postScale(factor);
+    grid->insertMeta("length_unit_m", openvdb::DoubleMetadata(kGridLengthUnit_m));
   }
   return levelSetFromVdb(grid);
 }

@@ -7,6 +7,7 @@
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/polygon_mesh_to_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
@@ -17,6 +18,7 @@
 #include <CGAL/boost/graph/helpers.h>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iterator>
 
@@ -84,19 +86,21 @@ bool soupToClosedMesh(std::vector<Point> points, std::vector<Polygon> polygons, 
 }
 
 /// An open surface with holes wider than alpha is wrapped on both sides: the wrap is a hollow
-/// shell about two offsets thick, not the solid. Refused when its volume is under half (or over
-/// twice) that of the mesh with its holes capped, or, where the holes cannot be capped, when its
-/// mean thickness 2 V / A is under ten offsets.
+/// shell about two offsets thick, not the solid. Refused when its volume is under half that of
+/// the mesh with its holes capped (trusted only when the capped mesh bounds a volume and does not
+/// intersect itself: overlapping or inward parts would count wrongly), or otherwise when its mean
+/// thickness 2 V / A is under ten offsets.
 void refuseHollowWrap(const std::string& path, const Mesh& wrap, const std::vector<Point>& points,
                       const std::vector<Polygon>& polygons, double offset) {
   const double volume = PMP::volume(wrap), area = PMP::area(wrap);
   Mesh capped;
   MeshReport ignored;
   std::string reason;
-  const bool canCap = soupToClosedMesh(points, polygons, true, capped, ignored, reason);
+  const bool canCap = soupToClosedMesh(points, polygons, true, capped, ignored, reason) &&
+                      PMP::does_bound_a_volume(capped) && !PMP::does_self_intersect(capped);
   const double cappedVolume = canCap ? PMP::volume(capped) : 0;
-  const bool shell = canCap ? !(volume >= 0.5 * cappedVolume && volume <= 2 * cappedVolume)
-                            : !(2 * volume / area >= 10 * offset);
+  const bool shell =
+      canCap ? !(volume >= 0.5 * cappedVolume) : !(2 * volume / area >= 10 * offset);
   if (!shell) return;
   throw InputError(fmt::format(
       "mesh '{}': its alpha wrap is a hollow shell ({:.4g} cubic mesh units{}; mean thickness "
@@ -138,6 +142,24 @@ TriangleMesh readMeshFile(const std::string& path, const MeshImportOptions& opti
         fmt::format("cannot read mesh '{}' (supported: .stl ASCII/binary, .obj, .off, "
                     ".ply)",
                     path));
+  // CGAL's readers accept faces that name missing vertices and non-finite coordinates; its
+  // repair then reads out of bounds.
+  for (std::size_t f = 0; f < polygons.size(); ++f) {
+    if (polygons[f].size() < 3)
+      throw InputError(fmt::format("mesh '{}': face {} has {} vertices (at least 3)", path, f + 1,
+                                   polygons[f].size()));
+    for (std::size_t v : polygons[f])
+      if (v >= points.size())
+        throw InputError(fmt::format("mesh '{}': face {} refers to vertex {}, but the file has {}",
+                                     path, f + 1, v + 1, points.size()));
+  }
+  if (polygons.size() < 4)  // CGAL's hole filling can loop on such fragments
+    throw InputError(fmt::format("mesh '{}' has {} face(s): a closed surface needs at least 4",
+                                 path, polygons.size()));
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!std::isfinite(points[i].x()) || !std::isfinite(points[i].y()) ||
+        !std::isfinite(points[i].z()))
+      throw InputError(fmt::format("mesh '{}': vertex {} is not finite", path, i + 1));
   MeshReport report;
   report.inputPoints = points.size();
   report.inputPolygons = polygons.size();

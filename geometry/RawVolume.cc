@@ -30,7 +30,11 @@ struct RawLayout {
   std::string raw;          // data file path (the header itself for MetaImage LOCAL)
   std::int64_t offset = 0;  // bytes before the data; -1: the data are the file's last bytes
   bool compressed = false;  // zlib or gzip stream (inflate detects which)
+  std::int64_t inflatedSkip = 0;  // bytes of the inflated stream before the voxels (NRRD)
 };
+
+/// Header or byte skips beyond this are refused (1 TiB; no header is that long).
+constexpr std::int64_t kMaxSkipBytes = std::int64_t(1) << 40;
 
 std::string trimmed(std::string s) {
   s.erase(0, s.find_first_not_of(" \t\r"));
@@ -55,8 +59,8 @@ struct HeaderKeys {
       if (sep == std::string::npos) continue;
       const std::string key = trimmed(line.substr(0, sep));
       values[key] = trimmed(line.substr(sep + 1));
-      if (key == lastKey) {
-        endOffset = in.tellg();
+      if (!lastKey.empty() && key == lastKey) {
+        endOffset = in.tellg();  // -1 when the line ends the file without a newline
         break;
       }
     }
@@ -93,7 +97,7 @@ struct HeaderKeys {
     if (need(dimensionKey) != "3")
       throw InputError(fmt::format("'{}': {} must be 3 (got '{}')", header, dimensionKey,
                                    get(dimensionKey)));
-    const std::string what = "three whole numbers of voxels from 1 to 2^31";
+    const std::string what = "three whole numbers of voxels from 1 to 2147483647";
     const auto v = integers(sizesKey, what);
     if (v.size() != 3 || *std::min_element(v.begin(), v.end()) <= 0 ||
         *std::max_element(v.begin(), v.end()) > 2147483647LL)
@@ -164,6 +168,9 @@ RawLayout parseMetaImage(const std::string& header, double voxelSize_m, double s
           "(resample the scan onto its axes first)",
           header, key, keys.get(key)));
   }
+  if (keys.has("BinaryData") && keys.get("BinaryData") != "True")
+    throw InputError(fmt::format("'{}': BinaryData = {} (text data) is not supported", header,
+                                 keys.get("BinaryData")));
   l.bigEndian = keys.get("BinaryDataByteOrderMSB") == "True" ||
                 keys.get("ElementByteOrderMSB") == "True";
   l.voxelSize_m = voxelSize_m > 0 ? voxelSize_m
@@ -171,17 +178,20 @@ RawLayout parseMetaImage(const std::string& header, double voxelSize_m, double s
   l.compressed = keys.get("CompressedData") == "True";
   if (keys.has("HeaderSize")) {
     const auto skip = keys.integers("HeaderSize", "a whole number of bytes (-1: data at the end)");
-    if (skip.size() != 1 || skip[0] < -1)
-      throw InputError(fmt::format("'{}': HeaderSize '{}' must be a whole number of bytes >= -1",
-                                   header, keys.get("HeaderSize")));
+    if (skip.size() != 1 || skip[0] < -1 || skip[0] > kMaxSkipBytes)
+      throw InputError(fmt::format(
+          "'{}': HeaderSize '{}' must be a whole number of bytes from -1 to {}", header,
+          keys.get("HeaderSize"), kMaxSkipBytes));
     l.offset = skip[0];
   }
   const std::string dataFile = keys.need("ElementDataFile");
   if (dataFile == "LOCAL") {
+    // The data follow the ElementDataFile line; a HeaderSize counts from the file's start.
     l.raw = header;
-    if (l.offset < 0)
-      throw InputError(fmt::format("'{}': HeaderSize = -1 with ElementDataFile = LOCAL", header));
-    l.offset += keys.endOffset;
+    if (keys.endOffset < 0)
+      throw InputError(
+          fmt::format("'{}': no data after the line ElementDataFile = LOCAL", header));
+    if (!keys.has("HeaderSize")) l.offset = keys.endOffset;
   } else if (dataFile == "LIST" || dataFile.find('%') != std::string::npos) {
     throw InputError(fmt::format(
         "'{}': ElementDataFile '{}' (one file per slice) is not supported; use one data file",
@@ -223,11 +233,14 @@ RawLayout parseNrrd(const std::string& header, double voxelSize_m, double spacin
                                  keys.get("line skip")));
   if (keys.has("byte skip")) {
     const auto skip = keys.integers("byte skip", "a whole number of bytes (-1: data at the end)");
-    if (skip.size() != 1 || skip[0] < -1 || (skip[0] < 0 && l.compressed))
+    if (skip.size() != 1 || skip[0] < -1 || skip[0] > kMaxSkipBytes ||
+        (skip[0] < 0 && l.compressed))
       throw InputError(fmt::format(
-          "'{}': byte skip '{}' must be a whole number of bytes >= 0 (or -1 for raw data)", header,
-          keys.get("byte skip")));
-    l.offset = skip[0];
+          "'{}': byte skip '{}' must be a whole number of bytes from 0 to {} (or -1 for raw "
+          "data)",
+          header, keys.get("byte skip"), kMaxSkipBytes));
+    // NRRD skips the bytes of the data, after decompression (teem's gzip reader).
+    (l.compressed ? l.inflatedSkip : l.offset) = skip[0];
   }
   const std::string dataFile =
       keys.has("data file") ? keys.get("data file") : keys.need("datafile");
@@ -247,13 +260,21 @@ class RawReader final : public SliceReader {
     const std::string& raw = layout.raw;
     const std::uint64_t bytes = std::uint64_t(layout.bits / 8);
     sliceBytes_ = std::uint64_t(layout.dims[0]) * std::uint64_t(layout.dims[1]) * bytes;
-    if (sliceBytes_ > (std::uint64_t(1) << 34))
-      throw InputError(fmt::format("'{}': slices of {} x {} voxels are too large (at most 16 GiB)",
-                                   layout.header, layout.dims[0], layout.dims[1]));
+    // Limits that keep the sizes below in range: 4 GiB per slice, 16 TiB in all.
+    if (sliceBytes_ > (std::uint64_t(1) << 32) ||
+        std::uint64_t(layout.dims[2]) > (std::uint64_t(1) << 44) / sliceBytes_)
+      throw InputError(fmt::format(
+          "'{}': {} x {} x {} voxels is too large (at most 4 GiB per slice, 16 TiB in all)",
+          layout.header, layout.dims[0], layout.dims[1], layout.dims[2]));
     const std::uint64_t expected = sliceBytes_ * std::uint64_t(layout.dims[2]);
-    if (!fs::exists(raw))
+    std::error_code error;
+    if (!fs::exists(raw, error))
       throw IoError(fmt::format("'{}': data file '{}' not found", layout.header, raw));
-    const std::uint64_t size = fs::file_size(raw);
+    if (!fs::is_regular_file(raw, error))
+      throw InputError(
+          fmt::format("'{}': data file '{}' is not a regular file", layout.header, raw));
+    const std::uint64_t size = fs::file_size(raw, error);
+    if (error) throw IoError(fmt::format("cannot read the size of '{}': {}", raw, error.message()));
     const std::string shape =
         fmt::format("{}x{}x{} x {} bytes = {} bytes", layout.dims[0], layout.dims[1],
                     layout.dims[2], bytes, expected);
@@ -322,6 +343,7 @@ class RawReader final : public SliceReader {
  private:
   void startStream() {
     if (streaming_) inflateEnd(&stream_);
+    streaming_ = false;
     stream_ = z_stream{};
     // 15 + 32: a zlib or a gzip stream, whichever the header says.
     if (inflateInit2(&stream_, 15 + 32) != Z_OK)
@@ -331,13 +353,23 @@ class RawReader final : public SliceReader {
     file_.seekg(std::streamoff(offset_));
     nextSlice_ = 0;
     inflated_ = 0;
+    // Bytes of the inflated stream before the voxels, a slice at a time.
+    for (std::uint64_t left = std::uint64_t(layout_.inflatedSkip); left > 0;) {
+      const std::uint64_t part = std::min(left, sliceBytes_);
+      inflateInto(part);
+      left -= part;
+    }
   }
 
   /// Inflates the next sliceBytes_ bytes into buffer_.
-  void inflateSlice() {
+  void inflateSlice() { inflateInto(sliceBytes_); }
+
+  /// Inflates the next `count` (<= sliceBytes_) bytes into buffer_.
+  void inflateInto(std::uint64_t count) {
+    buffer_.resize(sliceBytes_);
     stream_.next_out = buffer_.data();
     stream_.avail_out = 0;
-    std::uint64_t left = sliceBytes_;
+    std::uint64_t left = count;
     while (left > 0) {
       const uInt chunk = uInt(std::min<std::uint64_t>(left, 1u << 30));
       stream_.avail_out = chunk;

@@ -54,12 +54,16 @@ void intoLevelSetFrame(MeshBody& body) {
   const BodyFrameError e = bodyFrameError(body.resolved);
   if (e.acceptable()) return;
   RigidPose newToOld;  // x_old = rotation x_new + position
-  if (e.offDiagonal > kBodyFrameTolerance) {
+  // Resampling moves sub-voxel features again: up to three passes until the axes hold.
+  for (int pass = 0; pass < 3 && bodyFrameError(computeMassProperties(body.levelSet)).offDiagonal >
+                                     kBodyFrameTolerance;
+       ++pass) {
     const BodyFrameLevelSet reframed = toBodyFrame(body.levelSet);
     body.levelSet = reframed.levelSet;
-    newToOld = reframed.bodyToInput;
-    body.frameRotation_rad = Eigen::AngleAxisd(newToOld.rotation).angle();
+    newToOld = RigidPose{newToOld.rotation * reframed.bodyToInput.rotation,
+                         newToOld.toWorld(reframed.bodyToInput.position_m)};
   }
+  body.frameRotation_rad = Eigen::AngleAxisd(newToOld.rotation).angle();
   // Resampling (or the thin features as first resolved) leaves the centroid off: a translation
   // of the grid moves the integrated centroid exactly.
   const Vec3 centroid = computeMassProperties(body.levelSet).centroid_m;

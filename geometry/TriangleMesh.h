@@ -26,7 +26,9 @@ MassProperties polyhedronMassProperties(const TriangleMesh& mesh);
 /// A mesh body in its body frame.
 struct MeshBody {
   LevelSet levelSet;     // body frame: centred at the centroid, principal axes along x, y, z
-  MassProperties exact;  // of the polyhedron, in the body frame (centroid 0, inertia diagonal)
+  /// Of the polyhedron, in the body frame (centroid 0 and inertia diagonal, unless the frame had
+  /// to follow the level set: then off by frameShift_m and frameRotation_rad).
+  MassProperties exact;
   MassProperties resolved;  // of the level set (what the dynamics use), in the body frame
   /// Where the level set's own frame (thin or nearly symmetric features resolved at another
   /// centroid or other axes than the polyhedron's) had to be taken: the shift (m) and rotation

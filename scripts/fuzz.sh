@@ -28,7 +28,7 @@ run() {
   local t=$1
   mkdir -p $corpus/$t
   (cd $dir/crashes && ../fuzz/fuzz_$t -max_total_time="$what" -timeout=20 -rss_limit_mb=4096 \
-    -max_len=65536 -print_final_stats=1 ../../$corpus/$t > fuzz_$t.log 2>&1) || true
+    -max_len=262144 -print_final_stats=1 ../../$corpus/$t > fuzz_$t.log 2>&1) || true
   echo "fuzz_$t: $(grep -E 'stat::number_of_executed_units' $dir/crashes/fuzz_$t.log | tail -1)," \
     "crashes: $(ls $dir/crashes | grep -c -E '^(crash|leak|timeout|oom)-' || true)"
 }

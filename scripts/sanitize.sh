@@ -28,6 +28,7 @@ else
   cmake --build $dir -j2
   export ASAN_OPTIONS="halt_on_error=1 detect_leaks=1 abort_on_error=1"
   export UBSAN_OPTIONS="halt_on_error=1 print_stacktrace=1"
+  export LSAN_OPTIONS="suppressions=$PWD/cmake/lsan.supp print_suppressions=0"
   ctest --test-dir $dir -L "unit|app" -j2 --output-on-failure
   echo "AddressSanitizer + UndefinedBehaviorSanitizer: unit and app tiers clean"
 fi

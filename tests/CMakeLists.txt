@@ -35,6 +35,7 @@ add_subdirectory(geometry)
 add_subdirectory(solvers)
 add_subdirectory(app)
 add_subdirectory(validation)
+add_subdirectory(fuzz)
 
 # Python helpers of the scripts/ folder (the rheology correlations against the reference tables).
 add_test(NAME scripts_rheology_models

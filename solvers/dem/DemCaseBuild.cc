@@ -400,9 +400,15 @@ void DemCase::Builder::checkInitialOverlaps() {
              c.info_[q.j].name,
              std::min(a.shape->levelSet.halfWidth(), b.shape->levelSet.halfWidth()),
              [&](const ContactRegion& r) {
-               // Either way along the normal (a deep overlap's normal may point either way).
-               return std::min(clearanceAlong(a, b, -r.normal, r.overlap, npo),
-                               clearanceAlong(a, b, r.normal, r.overlap, npo));
+               // Either way along the normal (a deep overlap's normal may point either way); in
+               // the band's flat interior the normal is undefined: the line of centres then.
+               Vec3 n = r.normal;
+               if (!(n.norm() > 0.5)) {
+                 const Vec3 d = b.pose.position_m - a.pose.position_m;
+                 n = d.norm() > 0 ? Vec3(d.normalized()) : Vec3(Vec3::UnitZ());
+               }
+               return std::min(clearanceAlong(a, b, -n, r.overlap, npo),
+                               clearanceAlong(a, b, n, r.overlap, npo));
              });
   }
   std::vector<std::unique_ptr<LevelSetSampler>> wallSamplers;

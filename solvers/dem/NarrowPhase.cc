@@ -416,12 +416,13 @@ double clearanceAlong(const PlacedBody& a, const PlacedBody& b, const Vec3& dire
       if (r.overlap > 0) return true;
     return false;
   };
+  // Beyond `reach` the bounding spheres are apart whatever the direction.
   const double reach = 2 * (a.shape->boundingRadius + b.shape->boundingRadius);
-  double lo = 0, hi = std::max(start, 1e-12);
+  double lo = 0, hi = std::min(std::max(start, 1e-12), reach);
   while (overlapsAt(hi)) {
+    if (hi >= reach) return reach;
     lo = hi;
-    hi *= 2;
-    if (hi > reach) return reach;  // apart beyond both bounding spheres
+    hi = std::min(2 * hi, reach);
   }
   while (hi - lo > 1e-3 * hi) {
     const double mid = 0.5 * (lo + hi);

@@ -62,7 +62,8 @@ foreach(bad IN ITEMS "truncated_zlib|compressed data end after [0-9]+ of the 138
     "channels|ElementNumberOfChannels = 3 is not supported"
     "rotated|TransformMatrix = 0 1 0 1 0 0 0 0 1 is not the identity"
     "fractional|DimSize '24 24 23.5' must be three whole numbers"
-    "no_headersize|13888 bytes \\(too long: if the data follow a header, set HeaderSize")
+    "no_headersize|13888 bytes \\(too long: if the data follow a header, set HeaderSize"
+    "text|BinaryData = False \\(text data\\) is not supported")
   string(FIND "${bad}" "|" bar)
   string(SUBSTRING "${bad}" 0 ${bar} name)
   math(EXPR bar "${bar} + 1")

@@ -54,3 +54,4 @@ write("bad_channels.mhd", head + "ElementNumberOfChannels = 3\nElementDataFile =
 write("bad_rotated.mhd", head + "TransformMatrix = 0 1 0 1 0 0 0 0 1\nElementDataFile = wall.raw\n")
 write("bad_fractional.mhd", head.replace("24 24 24", "24 24 23.5") + "ElementDataFile = wall.raw\n")
 write("bad_no_headersize.mhd", head + "ElementDataFile = wall_junk.raw\n")
+write("bad_text.mhd", head + "BinaryData = False\nElementDataFile = wall.raw\n")
