@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <new>
+#include <stdexcept>
 
 #include "engine/Errors.h"
 #include "engine/VdbFile.h"
@@ -140,6 +142,12 @@ LevelSet LevelSet::read(const std::string& path, const std::string& gridName) {
     file.close();
   } catch (const openvdb::Exception& e) {
     throw IoError(fmt::format("cannot read '{}': {}", path, e.what()));
+  } catch (const std::bad_alloc&) {  // a corrupt block size in the tree's data
+    throw InputError(fmt::format("'{}' is not a valid .vdb file (it asks for more memory than "
+                                 "there is)",
+                                 path));
+  } catch (const std::length_error&) {
+    throw InputError(fmt::format("'{}' is not a valid .vdb file (a length out of range)", path));
   }
   auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
   if (!grid) throw InputError(fmt::format("grid '{}' in '{}' is not a float grid", gridName, path));

@@ -60,6 +60,11 @@ bool soupToClosedMesh(std::vector<Point> points, std::vector<Polygon> polygons, 
   }
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
   PMP::triangulate_faces(mesh);
+  // Degenerate faces can leave a connectivity on which CGAL's boundary walks never end.
+  if (!CGAL::is_valid_polygon_mesh(mesh)) {
+    reason = "its faces do not form a valid mesh (degenerate or repeated faces)";
+    return false;
+  }
   report.closedAsRead = CGAL::is_closed(mesh);
   if (!report.closedAsRead) {
     if (!repair) {

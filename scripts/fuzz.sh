@@ -14,7 +14,9 @@ targets=("$@")
 dir=build-asan  # shared with scripts/sanitize.sh
 ./scripts/configure_asan.sh $dir
 cmake --build $dir -j2 $(printf -- '--target fuzz_%s ' "${targets[@]}")
-export ASAN_OPTIONS="detect_leaks=0"  # third-party caches (OpenVDB, HDF5) live to the exit
+# Third-party caches (OpenVDB, HDF5) live to the exit; an impossible allocation size becomes
+# std::bad_alloc, which the readers turn into InputError.
+export ASAN_OPTIONS="detect_leaks=0 allocator_may_return_null=1"
 corpus=tests/fuzz/corpus
 if [ "$what" = replay ]; then
   for t in "${targets[@]}"; do
