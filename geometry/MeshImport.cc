@@ -52,6 +52,13 @@ bool soupToClosedMesh(std::vector<Point> points, std::vector<Polygon> polygons, 
     if (!PMP::orient_polygon_soup(points, polygons))
       report.notes.push_back("orienting the soup duplicated points at non-manifold edges");
   }
+  // Faces of more than three vertices split into fans here, in the soup: CGAL's triangulate_faces
+  // on the mesh wrote out of bounds on a fuzzed soup.
+  std::vector<Polygon> triangles;
+  triangles.reserve(polygons.size());
+  for (const Polygon& f : polygons)
+    for (std::size_t k = 1; k + 1 < f.size(); ++k) triangles.push_back({f[0], f[k], f[k + 1]});
+  polygons = std::move(triangles);
   if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
     reason =
         "its faces do not form an oriented 2-manifold (non-manifold or inconsistently "
@@ -59,8 +66,8 @@ bool soupToClosedMesh(std::vector<Point> points, std::vector<Polygon> polygons, 
     return false;
   }
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
-  PMP::triangulate_faces(mesh);
-  // Degenerate faces can leave a connectivity on which CGAL's boundary walks never end.
+  // Degenerate faces can leave a connectivity on which CGAL's boundary walks never end (found by
+  // fuzzing).
   if (!CGAL::is_valid_polygon_mesh(mesh)) {
     reason = "its faces do not form a valid mesh (degenerate or repeated faces)";
     return false;
