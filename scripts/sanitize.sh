@@ -13,7 +13,7 @@ if [ "$mode" = thread ]; then
   cmake -S . -B $dir -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHFDIB_SANITIZE=thread \
     -DHFDIB_BUILD_BENCHMARKS=OFF -DHFDIB_BUILD_TESTS=OFF > /dev/null
   cmake --build $dir -j2 --target hfdib
-  export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
+  export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/cmake/tsan.supp"
   bin=$dir/apps/hfdib/hfdib out=$dir/tsan_out
   rm -rf $out
   $bin run tests/app/cases/tiny_cavity.toml -o $out/fluid --threads 2 --set time.max_steps=10
