@@ -10,7 +10,8 @@ namespace hfdib {
 namespace {
 
 openvdb::math::Transform::Ptr levelTransform(const AmrHierarchy& h, int level) {
-  const double s = h.voxelSize(level);
+  // Lengths in the file's unit, from the finest level's voxel (vdbLengthUnit).
+  const double s = h.voxelSize(level) / vdbLengthUnit(h.voxelSize(h.finestLevel()));
   auto xf = openvdb::math::Transform::createLinearTransform(s);
   xf->postTranslate(openvdb::Vec3d(0.5 * s));  // voxel (i,j,k) centred at (i + 1/2) s
   return xf;
@@ -31,11 +32,13 @@ void writeAmrVdb(const std::string& path, const AmrHierarchy& h,
       sg.push_back(openvdb::FloatGrid::create(0.f));
       sg.back()->setName(fmt::format("{}_level{}", s.name, l));
       sg.back()->setTransform(levelTransform(h, l));
+      tagLengthUnit(*sg.back(), vdbLengthUnit(h.voxelSize(h.finestLevel())));
     }
     for (const auto& v : vectors) {
       vg.push_back(openvdb::Vec3fGrid::create(openvdb::Vec3f(0.f)));
       vg.back()->setName(fmt::format("{}_level{}", v.first, l));
       vg.back()->setTransform(levelTransform(h, l));
+      tagLengthUnit(*vg.back(), vdbLengthUnit(h.voxelSize(h.finestLevel())));
     }
     bool any = false;
     for (size_t c = 0; c < h.leafCount(); ++c) {

@@ -12,9 +12,10 @@ namespace {
 
 openvdb::math::Transform::Ptr voxelTransform(const BlockTopology& topo) {
   // Cell (i,j,k) covers [i h, (i+1) h]; OpenVDB places voxel centres at index coordinates, so the
-  // centre of cell (i,j,k) is at world (i + 1/2) h.
-  auto xf = openvdb::math::Transform::createLinearTransform(topo.voxelSize());
-  xf->postTranslate(openvdb::Vec3d(0.5 * topo.voxelSize()));
+  // centre of cell (i,j,k) is at world (i + 1/2) h. Lengths in the file's unit (vdbLengthUnit).
+  const double s = topo.voxelSize() / vdbLengthUnit(topo.voxelSize());
+  auto xf = openvdb::math::Transform::createLinearTransform(s);
+  xf->postTranslate(openvdb::Vec3d(0.5 * s));
   return xf;
 }
 
@@ -24,6 +25,7 @@ typename GridT::Ptr makeGrid(const BlockTopology& topo, const std::string& name,
   auto grid = GridT::create();
   grid->setName(name);
   grid->setTransform(voxelTransform(topo));
+  tagLengthUnit(*grid, vdbLengthUnit(topo.voxelSize()));
   auto& tree = grid->tree();
   for (size_t l = 0; l < topo.leafCount(); ++l) {
     const Coord3& o = topo.leafOrigin(l);

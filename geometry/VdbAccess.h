@@ -3,6 +3,7 @@
 // (geometry/*.cc, output writers). Including this header pulls in OpenVDB.
 #include <openvdb/openvdb.h>
 
+#include "engine/VdbFile.h"  // kMinMetreVoxel_m: the file unit rule
 #include "geometry/LevelSet.h"
 
 namespace hfdib {
@@ -14,10 +15,6 @@ namespace hfdib {
 /// LevelSet API converts to metres. Files carry their unit as metadata (fileGrid).
 inline constexpr double kGridLengthUnit_m = 1e-6;
 
-/// The smallest voxel a .vdb file stores in metres: OpenVDB (and so Houdini and Blender) refuses a
-/// transform whose scale determinant is below 3e-15, i.e. voxels under 14.4 um in metres; with a
-/// margin, files hold metres from 25 um up and micrometres below.
-inline constexpr double kMinMetreVoxel_m = 25e-6;
 
 /// A copy of a level-set grid for a .vdb file: lengths (values, background, transform) in metres
 /// when its voxel is at least kMinMetreVoxel_m, else in micrometres, with the unit as metadata

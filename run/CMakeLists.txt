@@ -12,6 +12,8 @@ add_library(hfdib_run
   DemRun.cc
   CoupledRun.cc
   RheometerRun.cc
+  WashcoatRun.cc
+  WashcoatScene.cc
   AdaptiveRun.cc
   AdaptiveCoupledRun.cc
 )

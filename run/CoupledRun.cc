@@ -267,6 +267,11 @@ void checkBodiesInsideFaces(const FluidCase& fc, const dem::DemCase& dc) {
       // seeding leaves up to 0.002 cells against its plates): a tenth of a cell, which the grid
       // does not resolve, is allowed; a body through the face is refused.
       if (beyond[f] <= kFaceOverlapCells * h) continue;
+      // A fixed body that a driver marks as cut by the box (a filter wall cut by the domain)
+      // may reach through a no-slip face: the part beyond it is solid either way.
+      if (dc.bodies()[i].cutByBox && body.kind == dem::BodyKind::Fixed &&
+          fc.faces[f].type == BoundaryType::Wall)
+        continue;
       throw InputError(fmt::format(
           "{}{}: it reaches {:.4g} m ({:.3g} fluid cells) through the box face boundary.{} "
           "(a {} face): a coupled body must start inside the fluid box. Move it at least that "
@@ -497,6 +502,7 @@ class CoupledStepper : public run::Stepper {
     sub_ = r_.coupled->step(dt);
     subSteps_ += sub_;
     if (hooks_.step) hooks_.step(fluid, *r_.coupled, dt);
+    if (hooks_.changeBodies) hooks_.changeBodies(fluid, *r_.dem, *r_.coupled);
     maxVel_ = fluid.maxVelocity();
     U_ = detail::referenceSpeed(r_.fc, maxVel_);
     const StepStats& st = fluid.lastStep();
@@ -520,11 +526,13 @@ class CoupledStepper : public run::Stepper {
   }
 
   std::vector<std::string> appendedFiles() const override {
+    if (!hooks_.bodySeries) return {"series.csv"};
     return {"series.csv", "bodies.csv"};
   }
   void openOutputs(bool append) override {
     series_.emplace(dir_ + "/series.csv", r_.fc, append,
                     std::vector<std::string>{"body_courant", "dem_substeps"});
+    if (!hooks_.bodySeries) return;
     bodies_.emplace(dir_ + "/bodies.csv", append);
     if (append) return;
     r_.dem->writeBodyNames(dir_);
@@ -532,7 +540,7 @@ class CoupledStepper : public run::Stepper {
   }
   void writeRow(double dt) override {
     series_->append(*r_.fluid, dt, cfl_, U_, {r_.coupled->bodyCourant(dt), double(sub_)});
-    bodies_->append(time(), r_.dem->system(), r_.coupled->hydroLoads());
+    if (bodies_) bodies_->append(time(), r_.dem->system(), r_.coupled->hydroLoads());
   }
   std::string writeSnapshot(int index) override {
     const std::vector<double> solid =
@@ -564,9 +572,11 @@ class CoupledStepper : public run::Stepper {
     summary.fluidCells = r_.fluid->topology().fluidCount();
     const coupling::CoupledTimings& ct = r_.coupled->timings();
     logger().info("done: {} steps, t = {:.6g} s, wall {:.2f} s (indicator {:.2f} s, DEM {:.2f} s "
-                  "in {} sub-steps); bodies in {}/bodies.csv, fields in {}",
+                  "in {} sub-steps); {}fields in {}",
                   summary.steps, summary.time, summary.wallSeconds, ct.indicatorSeconds,
-                  ct.demSeconds, subSteps_, dir_, summary.lastSnapshot);
+                  ct.demSeconds, subSteps_,
+                  hooks_.bodySeries ? fmt::format("bodies in {}/bodies.csv, ", dir_) : "",
+                  summary.lastSnapshot);
   }
 
  private:

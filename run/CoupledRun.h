@@ -38,6 +38,12 @@ struct CoupledRunHooks {
   std::function<void(FluidSolver&, dem::DemSystem&)> start;
   /// After every fluid step (dt: the step just taken).
   std::function<void(const FluidSolver&, const coupling::CoupledSystem&, double dt)> step;
+  /// After every fluid step, after `step`: a driver that adds, removes or stops bodies (an open
+  /// scene's inlet and outlet); it renumbers the coupling (CoupledSystem::renumberBodies).
+  std::function<void(FluidSolver&, dem::DemCase&, coupling::CoupledSystem&)> changeBodies;
+  /// Whether bodies.csv is written (one row per body and output step); a driver whose bodies
+  /// come and go writes its own record instead.
+  bool bodySeries = true;
   /// After the last step, with the output folder (summary outputs, written atomically).
   std::function<void(const std::string& outputDir)> finish;
   /// The driver's own state in checkpoints (its records so far), and the checkpoint kind that

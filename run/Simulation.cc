@@ -13,6 +13,7 @@
 #include "run/CoupledRun.h"
 #include "run/RheometerRun.h"
 #include "run/TimeLoop.h"
+#include "run/WashcoatRun.h"
 #include "solvers/dem/DemCase.h"
 #include "solvers/fluid/FluidCase.h"
 #include "solvers/rheology/Rheometer.h"
@@ -21,19 +22,22 @@ namespace hfdib {
 
 ParameterSet makeParameterSet() {
   ParameterSet p;
-  p.declareChoice("case.solver", "fluid", {"fluid", "dem", "coupled", "rheology"},
+  p.declareChoice("case.solver", "fluid", {"fluid", "dem", "coupled", "rheology", "washcoat"},
                   "What runs: 'fluid' (Navier-Stokes on the grid), 'dem' (dry granular DEM: "
                   "bodies, walls and gravity only; no fluid grid is built and the domain, fluid, "
                   "boundary, pressure, momentum and initial keys are ignored) or 'coupled' (the "
                   "fluid and the DEM bodies through the HFDIB immersed boundary: both sets of "
                   "keys; docs/METHOD.md, 'Immersed bodies') or 'rheology' (the virtual Couette "
                   "rheometer: a coupled case whose plates, periodic sides and bodies come from "
-                  "the rheometer.* keys; docs/RHEOLOGY.md).");
+                  "the rheometer.* keys; docs/RHEOLOGY.md) or 'washcoat' (slurry pushed "
+                  "through a porous filter wall: a coupled case whose wall and particles come "
+                  "from the washcoat.* keys; docs/WASHCOAT.md).");
   declareFluidParameters(p);
   declareRunParameters(p);
   dem::declareDemParameters(p);
   declareCoupledParameters(p);
   rheology::declareRheometerParameters(p);
+  washcoat::declareWashcoatParameters(p);
   declareRefinementParameters(p);
   return p;
 }
@@ -52,6 +56,7 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
       {{"coupled", true}, {runAdaptiveCoupledCase, "adaptive_coupled"}},
       {{"dem", false}, {runDemCase, "dem"}},
       {{"rheology", false}, {rheology::runRheometerCase, "rheology"}},
+      {{"washcoat", false}, {washcoat::runWashcoatCase, "washcoat"}},
   };
   const std::string kind = params.getString("case.solver");
   const bool adaptive = adaptiveRequested(params);
@@ -61,7 +66,9 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
         "refinement.levels = {} with case.solver = \"{}\": the adaptive grid runs fluid and "
         "coupled cases (docs/ADAPTIVE.md)",
         params.getInt("refinement.levels"), kind));
-  if (options.restartPath.empty() || options.dryRun) return it->second.first(params, options);
+  // Washcoat runs refuse a restart themselves (their particles are not in checkpoints yet).
+  if (options.restartPath.empty() || options.dryRun || kind == "washcoat")
+    return it->second.first(params, options);
   // The checkpoint is found and checked before anything is built or written.
   RunOptions resumed = options;
   resumed.restartPath = run::resolveRestart(options.restartPath, options.outputDir);

@@ -8,6 +8,7 @@
   solvers/coupling    the fluid and the DEM: the above and solvers/coupling/
   solvers/amr         the adaptive grid (and its bodies): the above and solvers/amr/
   solvers/rheology    the rheometer's physics: the above and solvers/rheology/
+  solvers/washcoat    the slurry's sizes and accounting: engine/, solvers/washcoat/
   run                 the run layer: every solver, never apps/
   apps, tests, benchmarks: anything
 
@@ -31,8 +32,9 @@ BELOW = {
                     "solvers/amr"},
     "solvers/rheology": {"engine", "geometry", "solvers/fluid", "solvers/dem",
                          "solvers/coupling", "solvers/rheology"},
+    "solvers/washcoat": {"engine", "solvers/washcoat"},
     "run": {"engine", "geometry", "solvers/fluid", "solvers/dem", "solvers/coupling",
-            "solvers/amr", "solvers/rheology", "run"},
+            "solvers/amr", "solvers/rheology", "solvers/washcoat", "run"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 

@@ -7,7 +7,7 @@ PKGS=(
   build-essential cmake ninja-build pkg-config
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libblosc-dev zlib1g-dev libimath-dev
   libeigen3-dev libsuitesparse-dev libcgal-dev libgmp-dev libmpfr-dev libhdf5-dev
-  libcli11-dev libtomlplusplus-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtiff-dev
+  libcli11-dev libtomlplusplus-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtiff-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenvdb-tools  # vdb_render, for the app test app_scene_vdb_render
   python3 python3-numpy  # numpy: tests/scripts (rheology models)

@@ -5,6 +5,7 @@
 #   hfdib_coupling  the HFDIB immersed boundary between the fluid and the DEM bodies
 #   hfdib_amr       the adaptive (composite) grid, its fluid and its bodies
 #   hfdib_rheology  the rheometer's set-up and stress measures
+#   hfdib_washcoat  the washcoat slurry's sizes and accounting (solvers/washcoat/)
 add_subdirectory(dem)
 
 add_library(hfdib_fluid
@@ -52,7 +53,13 @@ add_library(hfdib_rheology
 target_link_libraries(hfdib_rheology PUBLIC hfdib_coupling hfdib_dem
   PRIVATE nlohmann_json::nlohmann_json)
 
+add_library(hfdib_washcoat
+  washcoat/Slurry.cc
+)
+target_include_directories(hfdib_washcoat PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hfdib_washcoat PUBLIC hfdib_engine PRIVATE fmt::fmt)
+
 # Every solver layer, for the tests and benchmarks that use several.
 add_library(hfdib_solvers INTERFACE)
 target_link_libraries(hfdib_solvers INTERFACE hfdib_fluid hfdib_dem hfdib_coupling hfdib_amr
-  hfdib_rheology)
+  hfdib_rheology hfdib_washcoat)

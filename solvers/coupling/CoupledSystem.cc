@@ -223,6 +223,19 @@ int CoupledSystem::step(double dt) {
   return sub;
 }
 
+void CoupledSystem::renumberBodies(const std::vector<int>& newOfOld) {
+  std::vector<int> previousOf(dem_.bodies().size(), -1);
+  for (size_t i = 0; i < newOfOld.size(); ++i)
+    if (newOfOld[i] >= 0 && size_t(newOfOld[i]) < previousOf.size()) previousOf[newOfOld[i]] = int(i);
+  ib_.renumber(previousOf);
+  virtualMass_.renumber(previousOf);
+  std::vector<HydroLoad> loads(previousOf.size());
+  for (size_t i = 0; i < previousOf.size(); ++i)
+    if (previousOf[i] >= 0 && size_t(previousOf[i]) < loads_.size()) loads[i] = loads_[previousOf[i]];
+  loads_ = std::move(loads);
+  syncBodies();
+}
+
 double CoupledSystem::bodyCourant(double dt) const {
   return maxBodySpeed(dem_) * dt / fluid_.topology().voxelSize();
 }

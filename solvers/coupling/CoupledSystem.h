@@ -89,6 +89,10 @@ class CoupledSystem {
     return virtualMass_.coefficient() > 0 ? 1.0 : 2.0;
   }
 
+  /// The DEM's bodies changed between steps (DemSystem::removeBodies gave newOfOld; bodies added
+  /// since are at the end): the coupling's per-body state follows them. Static bodies whose core
+  /// is left out of the grid must keep their indices (they are never removed here).
+  void renumberBodies(const std::vector<int>& newOfOld);
   /// Each body's hydrodynamic load: the forcing's, plus for a static body whose inside is left
   /// out of the fluid grid the pressure on the walls of that core (StaticWalls.h).
   const std::vector<HydroLoad>& hydroLoads() const { return loads_; }

@@ -353,7 +353,7 @@ HydroLoad ImmersedBoundary::forceBody(FaceField& u, double dt, size_t b,
     load.torque += sourceLoads_[b].torque;
     load.moment += sourceLoads_[b].moment;
   }
-  if (havePrevious_)
+  if (hasPrevious(b))
     for (int k = 0; k < 3; ++k) {
       load.force[k] += (inside[k] - insideMomentum_[b][k]) / dt;
       load.torque[k] += (inside[3 + k] - insideMomentum_[b][3 + k]) / dt;
@@ -402,6 +402,24 @@ void ImmersedBoundary::applyForcing(FaceField& u, double dt, const std::vector<I
   sourceLoads_.clear();
   insideMomentum_ = std::move(inside);
   havePrevious_ = true;
+}
+
+void ImmersedBoundary::renumber(const std::vector<int>& previousOf) {
+  const size_t n = previousOf.size();
+  auto moved = [&](auto& v, auto fresh) {
+    std::decay_t<decltype(v)> out(n, fresh);
+    for (size_t i = 0; i < n; ++i)
+      if (previousOf[i] >= 0 && size_t(previousOf[i]) < v.size()) out[i] = std::move(v[previousOf[i]]);
+    v = std::move(out);
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  moved(covers_, BodyCover{});
+  if (!sources_.empty()) moved(sources_, std::array<std::vector<SourceFace>, 3>{});
+  if (!insideMomentum_.empty()) moved(insideMomentum_, std::array<double, 6>{nan, nan, nan, nan, nan, nan});
+  moved(loads_, HydroLoad{});
+  if (!velocityChange_.empty()) moved(velocityChange_, Vec6(Vec6::Zero()));
+  sourceLoads_.clear();
+  links_.clear();
 }
 
 double ImmersedBoundary::solidVolume(int body, int a) const {

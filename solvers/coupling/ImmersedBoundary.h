@@ -188,6 +188,10 @@ class ImmersedBoundary {
   static constexpr double kBandRelaxation = 0.5;
   static double defaultBandRelaxation(double h, double nu) { return kBandRelaxation * h * h / nu; }
 
+  /// The bodies changed between steps (an open scene's inlet and outlet): new body i was body
+  /// previousOf[i] (-1: new). Kept bodies keep what the next step reads (carried sources, inside
+  /// momentum); a new one starts as every body does on the first step (no inside-fluid term).
+  void renumber(const std::vector<int>& previousOf);
   const std::vector<BodyCover>& covers() const { return covers_; }
   /// The state the next step reads (carried sources, inside momentum; CouplingCheckpoint.cc).
   void save(CheckpointWriter& out, const std::string& g) const;
@@ -300,6 +304,10 @@ class ImmersedBoundary {
   std::vector<Link> links_;
   std::vector<Vec6> velocityChange_;    ///< dV of each body this step (implicit update)
   bool havePrevious_ = false;
+  /// Whether body b's inside momentum of a previous step is known (not for a body added since).
+  bool hasPrevious(size_t b) const {
+    return havePrevious_ && b < insideMomentum_.size() && !std::isnan(insideMomentum_[b][0]);
+  }
 };
 
 }  // namespace hfdib::coupling

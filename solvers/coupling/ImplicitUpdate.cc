@@ -42,7 +42,7 @@ ImmersedBoundary::BodyEquation ImmersedBoundary::bodyEquation(
   // (g = (e_a, arm x e_a)): faces wholly inside (lambda = 1) cancel, their forcing only moves
   // momentum between the body and the fluid it holds.
   const double h = mac_.voxelSize(), h3 = h * h * h;
-  const double inside = havePrevious_ ? 1.0 : 0.0;
+  const double inside = hasPrevious(b) ? 1.0 : 0.0;
   ImplicitSums total;
   for (int a = 0; a < 3; ++a) {
     const std::vector<CoveredFace>& faces = covers_[b].faces[a];
@@ -75,7 +75,7 @@ ImmersedBoundary::BodyEquation ImmersedBoundary::bodyEquation(
   for (int k = 0; k < 3; ++k) {
     eq.rhs[k] += dt * body.dynamics.force[k];
     eq.rhs[3 + k] += dt * body.dynamics.torque[k];
-    if (havePrevious_) {
+    if (hasPrevious(b)) {
       eq.rhs[k] -= insideMomentum_[b][k];
       eq.rhs[3 + k] -= insideMomentum_[b][3 + k];
     }

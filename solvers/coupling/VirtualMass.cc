@@ -36,4 +36,17 @@ void VirtualMass::demLoads(const dem::DemSystem& dem, const std::vector<HydroLoa
   }
 }
 
+void VirtualMass::renumber(const std::vector<int>& previousOf) {
+  if (acceleration_.empty()) return;
+  std::vector<Vec3> a(previousOf.size(), Vec3::Zero()), alpha(previousOf.size(), Vec3::Zero());
+  for (size_t i = 0; i < previousOf.size(); ++i) {
+    const int j = previousOf[i];
+    if (j < 0 || size_t(j) >= acceleration_.size()) continue;
+    a[i] = acceleration_[j];
+    alpha[i] = angularAcceleration_[j];
+  }
+  acceleration_ = std::move(a);
+  angularAcceleration_ = std::move(alpha);
+}
+
 }  // namespace hfdib::coupling

@@ -27,6 +27,8 @@ class VirtualMass {
   /// m g), with the virtual-mass terms for free bodies when C > 0. Keeps a* for the next step.
   void demLoads(const dem::DemSystem& dem, const std::vector<HydroLoad>& loads,
                 double fluidDensity, std::vector<Vec3>& force, std::vector<Vec3>& torque);
+  /// The bodies changed: new body i was body previousOf[i] (-1: new, a* = 0).
+  void renumber(const std::vector<int>& previousOf);
   /// a* and alpha* in group g of a checkpoint (CouplingCheckpoint.cc).
   void save(CheckpointWriter& out, const std::string& g) const;
   void restore(const CheckpointReader& in, const std::string& g);

@@ -180,18 +180,85 @@ double vdwSphereEnergyRetarded(double A, double a1, double a2, double h, double 
   return -A * effectiveRadius(a1, a2) / (6 * h) * (1 - u * std::log1p(1 / u));
 }
 
-double edlSphereForce(const ColloidLaw& l, double a1, double a2, double h) {
+namespace {
+/// The double layer between curved surfaces of effective radius ae (Derjaguin), N and J.
+double edlDerjaguinForce(const ColloidLaw& l, double ae, double h) {
   if (!hasDoubleLayer(l)) return 0;
-  return 2 * kPi * effectiveRadius(a1, a2) * edlPlateEnergy(l, h);  // Derjaguin
+  return 2 * kPi * ae * edlPlateEnergy(l, h);
 }
-
-double edlSphereEnergy(const ColloidLaw& l, double a1, double a2, double h) {
+double edlDerjaguinEnergy(const ColloidLaw& l, double ae, double h) {
   if (!hasDoubleLayer(l)) return 0;
-  const double ae = effectiveRadius(a1, a2), x = std::exp(-l.kappa * h);
+  const double x = std::exp(-l.kappa * h);
   if (l.doubleLayer == DoubleLayerModel::LinearSuperposition)
     return 2 * kPi * ae * 64 * l.ionDensity * l.kT * l.gammaA * l.gammaB / (l.kappa * l.kappa) * x;
   const double s = l.zetaA * l.zetaA + l.zetaB * l.zetaB, p = l.zetaA * l.zetaB;
   return kPi * l.permittivity * ae * (2 * p * std::log((1 + x) / (1 - x)) + s * std::log1p(-x * x));
+}
+
+/// Below this |a H| a surface counts as flat (the plate limit of the sphere forms).
+constexpr double kFlatCurvature = 1e-3;
+
+/// The effective radius of a sphere against a flat or concave surface, a / (1 + a H), with the
+/// concave curvature capped at -0.9 / a (a sphere in a pore of its own size).
+double surfaceEffectiveRadius(double a, double H) { return a / (1 + std::max(a * H, -0.9)); }
+
+double vdwSurfaceForce(const ColloidLaw& l, double a, double H, double h) {
+  if (l.hamaker == 0) return 0;
+  const double ae = surfaceEffectiveRadius(a, H);
+  switch (l.vanDerWaals) {
+    case VanDerWaalsModel::HamakerExact:
+      if (std::abs(a * H) <= kFlatCurvature) return vdwSpherePlateForceHamaker(l.hamaker, a, h);
+      return -l.hamaker * ae / (6 * h * h);
+    case VanDerWaalsModel::Derjaguin: return -l.hamaker * ae / (6 * h * h);
+    default: return -l.hamaker * ae / (6 * h * h) * l.lambda / (l.lambda + kGregoryB * h);
+  }
+}
+
+double vdwSurfaceEnergy(const ColloidLaw& l, double a, double H, double h) {
+  if (l.hamaker == 0) return 0;
+  const double ae = surfaceEffectiveRadius(a, H);
+  switch (l.vanDerWaals) {
+    case VanDerWaalsModel::HamakerExact:
+      if (std::abs(a * H) <= kFlatCurvature) return vdwSpherePlateEnergyHamaker(l.hamaker, a, h);
+      return -l.hamaker * ae / (6 * h);
+    case VanDerWaalsModel::Derjaguin: return -l.hamaker * ae / (6 * h);
+    default: {
+      const double u = kGregoryB * h / l.lambda;
+      return -l.hamaker * ae / (6 * h) * (1 - u * std::log1p(1 / u));
+    }
+  }
+}
+}  // namespace
+
+double edlSphereForce(const ColloidLaw& l, double a1, double a2, double h) {
+  return edlDerjaguinForce(l, effectiveRadius(a1, a2), h);
+}
+
+double edlSphereEnergy(const ColloidLaw& l, double a1, double a2, double h) {
+  return edlDerjaguinEnergy(l, effectiveRadius(a1, a2), h);
+}
+
+double vdwSpherePlateForceHamaker(double A, double a, double h) {
+  const double s = h + 2 * a;
+  return -2 * A * a * a * a / (3 * h * h * s * s);
+}
+
+double vdwSpherePlateEnergyHamaker(double A, double a, double h) {
+  return -(A / 6) * (a / h + a / (h + 2 * a) + std::log(h / (h + 2 * a)));
+}
+
+double sphereSurfaceForce(const ColloidLaw& l, double a, double h, double H) {
+  const double he = std::max(h, l.minimumGap);
+  if (a * H > kFlatCurvature) return sphereForce(l, a, 1 / H, h);
+  return vdwSurfaceForce(l, a, H, he) + edlDerjaguinForce(l, surfaceEffectiveRadius(a, H), he);
+}
+
+double sphereSurfaceEnergy(const ColloidLaw& l, double a, double h, double H) {
+  if (a * H > kFlatCurvature) return sphereEnergy(l, a, 1 / H, h);
+  const double he = std::max(h, l.minimumGap);
+  const double v =
+      vdwSurfaceEnergy(l, a, H, he) + edlDerjaguinEnergy(l, surfaceEffectiveRadius(a, H), he);
+  return h < he ? v + sphereSurfaceForce(l, a, he, H) * (he - h) : v;
 }
 
 std::string toString(VanDerWaalsModel m) {

@@ -111,7 +111,20 @@ double sphereEnergy(const ColloidLaw& law, double a1, double a2, double h);
 /// the stiffest the regularised law gets, for the stable time step.
 double sphereStiffnessBound(const ColloidLaw& law, double a1, double a2);
 
+// A sphere (radius a) and a surface at gap h whose mean curvature at the nearest point is H =
+// (kappa_1 + kappa_2) / 2 (1/m; > 0 convex towards the sphere, 0 flat, < 0 concave), e.g. a
+// level-set wall (a CT scan) where H is the Laplacian of its distance / 2: convex (a H > 1e-3)
+// takes the sphere-sphere forms with a2 = 1/H; flat (|a H| <= 1e-3) the sphere-plate limit
+// a2 -> infinity: van der Waals exact (Hamaker 1937),
+//   F = -2 A a^3 / (3 h^2 (h + 2a)^2),  E = -(A/6) [a/h + a/(h + 2a) + ln(h / (h + 2a))],
+// the double layer with a* = a; concave: Derjaguin with a* = a / (1 + a H) (a H capped at -0.9).
+// Regularised at the minimum gap like the sphere forms; positive repels.
+double sphereSurfaceForce(const ColloidLaw& law, double a, double h, double meanCurvature);
+double sphereSurfaceEnergy(const ColloidLaw& law, double a, double h, double meanCurvature);
+
 // The parts on their own, unregularised (tests, docs): h > 0.
+double vdwSpherePlateForceHamaker(double hamaker, double a, double h);
+double vdwSpherePlateEnergyHamaker(double hamaker, double a, double h);
 double vdwSphereForceHamaker(double hamaker, double a1, double a2, double h);
 double vdwSphereEnergyHamaker(double hamaker, double a1, double a2, double h);
 double vdwSphereForceDerjaguin(double hamaker, double a1, double a2, double h);

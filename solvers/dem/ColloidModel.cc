@@ -106,6 +106,14 @@ std::vector<ColloidPairForce> ColloidModel::evaluate(const std::vector<ColloidBo
     const auto& local = samplers_->local(shapes);
     const PlacedBody a{&sa, p.poseA, local[p.shapeA].get()};
     const PlacedBody b{&sb, p.poseB, local[p.shapeB].get()};
+    if (sa.sphereRadius > 0 && p.staticB && !(sb.sphereRadius > 0)) {
+      out[k] = colloidSphereSurface(l, p.poseA.position_m, sa.sphereRadius, b, false);
+      return;
+    }
+    if (sb.sphereRadius > 0 && p.staticA && !(sa.sphereRadius > 0)) {
+      out[k] = colloidSphereSurface(l, p.poseB.position_m, sb.sphereRadius, a, true);
+      return;
+    }
     out[k] = colloidSurfaceIntegration(l, a, b, integration_);
   });
   return out;

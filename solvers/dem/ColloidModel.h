@@ -8,7 +8,10 @@
 // within it (the contact broad phase keeps its own margin, so these pairs cost no narrow phase);
 // they are evaluated in parallel (spheres: closed forms; other shapes: surface-element
 // integration, ColloidPairs.h) and summed serially in pair order (bitwise the same on any number
-// of threads). Walls have no colloidal forces.
+// of threads). A sphere facing a static body (fixed or prescribed: a filter wall) takes the
+// sphere-surface form of Colloid.h from that body's level set (gap, normal and mean curvature at
+// the nearest point), so a curved CT surface needs no surface integration. DEM walls (planes,
+// level-set walls) have no colloidal forces: a wall that should attract is a fixed body.
 //
 // Time step: the laws are regularised by a minimum gap (Colloid.h), so the stiffest the pair
 // force gets is |dF/dh| at h_min; the DEM step is also limited to (pi sqrt(m*/k)) /
@@ -37,6 +40,10 @@ struct ColloidBodyPair {
   int a = 0, b = 0;
   int shapeA = 0, shapeB = 0, materialA = 0, materialB = 0;
   RigidPose poseA, poseB;
+  /// A static body (fixed or prescribed: a wall, e.g. from a CT scan) facing a sphere takes the
+  /// sphere-surface form (sphereSurfaceForce) from its level set instead of the surface
+  /// integration.
+  bool staticA = false, staticB = false;
 };
 
 class ColloidModel {

@@ -313,6 +313,30 @@ ColloidPairForce colloidSpheres(const ColloidLaw& law, const Vec3& xa, double ra
   return out;
 }
 
+ColloidPairForce colloidSphereSurface(const ColloidLaw& law, const Vec3& x, double a,
+                                      const PlacedBody& surface, bool sphereIsB) {
+  ColloidPairForce out;
+  const DistanceField field = surface.field();
+  Vec3 n;
+  const double d = field.distanceAndNormal(x, &n);
+  const double band = surface.shape->levelSet.halfWidth() - surface.shape->levelSet.voxelSize();
+  const double h = d - a;
+  if (!(d < band) || h > law.cutoff || !(n.norm() > 0)) return out;
+  n.normalize();
+  const Vec3 nearest = x - d * n;
+  const double H = 0.5 * field.curvature(nearest);
+  const double f = sphereSurfaceForce(law, a, h, H);  // repulsive > 0: along +n on the sphere
+  const Vec3 onSphere = f * n;
+  const Vec3 arm = nearest - surface.pose.position_m;
+  out.forceOnB = sphereIsB ? onSphere : Vec3(-onSphere);
+  if (sphereIsB) out.torqueOnA = arm.cross(-onSphere);
+  else out.torqueOnB = arm.cross(-onSphere);
+  out.energy = sphereSurfaceEnergy(law, a, h, H);
+  out.minimumGap = h;
+  out.interacting = true;
+  return out;
+}
+
 ColloidPairForce colloidSurfaceIntegration(const ColloidLaw& law, const PlacedBody& a,
                                            const PlacedBody& b,
                                            const SurfaceIntegrationOptions& options) {

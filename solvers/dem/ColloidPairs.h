@@ -44,6 +44,14 @@ struct ColloidPairForce {
 ColloidPairForce colloidSpheres(const ColloidLaw& law, const Vec3& xa, double ra, const Vec3& xb,
                                 double rb);
 
+/// A sphere (centre x, radius a) and a level-set body `surface`: the sphere-surface form of
+/// Colloid.h with the gap phi(x) - a, the normal and the mean curvature of `surface` at the
+/// nearest point x - phi n; a central force on the sphere, the opposite at that point on the
+/// surface body. sphereIsB: the sphere is the pair's body B (forceOnB is then the sphere's).
+/// Nothing where x lies beyond the surface's narrow band (it must exceed a + the cut-off).
+ColloidPairForce colloidSphereSurface(const ColloidLaw& law, const Vec3& x, double a,
+                                      const PlacedBody& surface, bool sphereIsB);
+
 struct SurfaceIntegrationOptions {
   double relativeTolerance = 1e-3;  ///< of the summed |element forces| per region and side
   int maxCells = 12000;             ///< cells per region and side

@@ -33,7 +33,8 @@ Vec3 bodyFrameMoments(const std::string& name, const MassProperties& mass) {
 
 }  // namespace
 
-ContactShape makeContactShape(const std::string& name, const LevelSet& levelSet, double spacing) {
+ContactShape makeContactShape(const std::string& name, const LevelSet& levelSet, double spacing,
+                              bool staticBody) {
   if (levelSet.empty()) throw InputError("shape '" + name + "': empty level set");
   if (!(spacing > 0))
     throw InputError("shape '" + name + "': contact spacing must be > 0 (got " +
@@ -46,7 +47,7 @@ ContactShape makeContactShape(const std::string& name, const LevelSet& levelSet,
     shape.dense = std::make_shared<const DenseDistance>(std::move(d));
   const MassProperties mass = computeMassProperties(levelSet);
   shape.volume = mass.volume_m3;
-  shape.principalMoments = bodyFrameMoments(name, mass);
+  shape.principalMoments = staticBody ? Vec3(mass.inertia_m5.diagonal()) : bodyFrameMoments(name, mass);
 
   // Clusters: cubes of 4 spacings (about 16 points of surface each), in a fixed (sorted) order.
   const std::vector<SurfacePoint> raw = sampleSurface(levelSet, spacing);

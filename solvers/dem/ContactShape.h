@@ -39,6 +39,9 @@ struct ContactShape {
 /// origin, principal axes along x, y, z in any order: what geometry/ builds). The points are
 /// binned in clusters (cubes of 4 spacings, about 16 points of surface each).
 /// Throws InputError for a non-positive spacing, an empty level set, or one off its body frame.
-ContactShape makeContactShape(const std::string& name, const LevelSet& levelSet, double spacing);
+/// staticBody: the level set stays in its own frame (a filter wall in its scan's coordinates):
+/// it is never moved or rotated, so neither its centroid nor its axes are checked.
+ContactShape makeContactShape(const std::string& name, const LevelSet& levelSet, double spacing,
+                              bool staticBody = false);
 
 }  // namespace hfdib::dem

@@ -24,6 +24,8 @@ struct DemBodyInfo {
   std::string name;
   std::string shape, material;
   std::string where;  ///< "case.toml:31" where its table or position was given
+  /// A fixed body the fluid box cuts (a filter wall): it may reach through no-slip box faces.
+  bool cutByBox = false;
 };
 
 /// The level-set resolution of a shape, given its smallest dimension (m). Coupled runs set it
@@ -64,6 +66,20 @@ class DemCase {
   void addBodies(const std::string& shape, const std::string& material,
                  const std::vector<std::pair<Vec3, Quat>>& poses, const std::string& name,
                  const std::string& where = "");
+
+  /// A shape built by a driver (washcoating's particle size classes, its wall), named `name`
+  /// for addBody / addBodies; returns its index.
+  int addShape(const std::string& name, ContactShape shape);
+  /// One body of a driver's shape, named exactly `name` (no index appended); returns its index.
+  /// Not checked for overlaps. The stable step is computed again.
+  int addBody(const std::string& shape, const std::string& material, const Vec3& position,
+              const Quat& orientation, BodyKind kind, const std::string& name);
+  /// Marks body i as cut by the fluid box (DemBodyInfo::cutByBox).
+  void setCutByBox(size_t i) { info_.at(i).cutByBox = true; }
+  /// The index of [material.NAME]; InputError naming the known ones if there is none.
+  int materialIndex(const std::string& name) const;
+  /// DemSystem::removeBodies, keeping the names in step; returns new index per old one (-1).
+  std::vector<int> removeBodies(const std::vector<char>& remove);
 
   /// bodies_NNNNN.csv (pose and velocities of every body) and, with output.scene_vdb,
   /// scene_NNNNN.vdb in dir. The run itself is run/DemRun.cc.

@@ -504,6 +504,49 @@ void DemCase::addBodies(const std::string& shape, const std::string& material,
   updateTimeStep();
 }
 
+int DemCase::addShape(const std::string& name, ContactShape shape) {
+  if (std::find(shapeNames_.begin(), shapeNames_.end(), name) != shapeNames_.end())
+    throw InputError(fmt::format("shape '{}' is defined twice", name));
+  const int index = system_->addShape(std::move(shape));
+  shapeNames_.push_back(name);
+  return index;
+}
+
+int DemCase::addBody(const std::string& shape, const std::string& material, const Vec3& position,
+                     const Quat& orientation, BodyKind kind, const std::string& name) {
+  const auto find = [](const std::vector<std::string>& names, const std::string& n,
+                       const char* group) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    if (it == names.end())
+      throw InputError(fmt::format("{}: no [{}.{}] (known: {})", group, group, n, listOf(names)));
+    return static_cast<int>(it - names.begin());
+  };
+  const int i = system_->addBody(find(shapeNames_, shape, "shape"),
+                                 find(materialNames_, material, "material"), position,
+                                 orientation, kind);
+  info_.push_back({name, shape, material, ""});
+  updateTimeStep();
+  return i;
+}
+
+int DemCase::materialIndex(const std::string& name) const {
+  const auto it = std::find(materialNames_.begin(), materialNames_.end(), name);
+  if (it == materialNames_.end())
+    throw InputError(fmt::format("material: no [material.{}] in the case (its [material.NAME] "
+                                 "tables: {})", name, listOf(materialNames_)));
+  return static_cast<int>(it - materialNames_.begin());
+}
+
+std::vector<int> DemCase::removeBodies(const std::vector<char>& remove) {
+  const std::vector<int> index = system_->removeBodies(remove);
+  std::vector<DemBodyInfo> kept;
+  kept.reserve(info_.size());
+  for (size_t i = 0; i < info_.size() && i < index.size(); ++i)
+    if (index[i] >= 0) kept.push_back(std::move(info_[i]));
+  info_ = std::move(kept);
+  return index;
+}
+
 void DemCase::updateTimeStep() {
   stable_ = system_->stableTimeStep();
   if (automatic_) {

@@ -36,7 +36,8 @@ void DemSystem::addColloidForces() {
     if (!colloids_->law(a.material, b.material).active()) continue;
     pairs.push_back({c.i, c.j, a.shape, b.shape, a.material, b.material,
                      RigidPose{a.rotation(), a.state.position},
-                     RigidPose{b.rotation(), b.state.position + c.shift}});
+                     RigidPose{b.rotation(), b.state.position + c.shift}, !a.movesFreely(),
+                     !b.movesFreely()});
   }
   const std::vector<ColloidPairForce> forces = colloids_->evaluate(pairs, shapes_);
   // Serial summation in pair order: bitwise independent of the thread count.

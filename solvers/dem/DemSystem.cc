@@ -64,12 +64,66 @@ int DemSystem::addBody(int shape, int material, const Vec3& position, const Quat
   if (!(b.mass > 0)) throw InputError("body of shape '" + shapes_[shape].name + "': mass <= 0");
   b.state.position = position;
   b.state.orientation = orientation.normalized();
+  // Body-wall springs are keyed by body count + wall (historyKey): move them past the new body.
+  const int n = static_cast<int>(bodies_.size());
+  if (!impl_->history.empty()) {
+    std::unordered_map<std::uint64_t, std::vector<HistoryEntry>> history;
+    for (auto& [key, entries] : impl_->history) {
+      const int a = static_cast<int>(key >> 36), other = static_cast<int>((key >> 5) & 0x7FFFFFFF);
+      const int shift = static_cast<int>(key & 31);
+      history.emplace(other >= n ? historyKey(a, other + 1, shift) : key, std::move(entries));
+    }
+    impl_->history = std::move(history);
+  }
   bodies_.push_back(b);
+  if (!extForce_.empty()) extForce_.emplace_back(Vec3::Zero());
+  if (!extTorque_.empty()) extTorque_.emplace_back(Vec3::Zero());
   force_.emplace_back(Vec3::Zero());
   torque_.emplace_back(Vec3::Zero());
   contactMoment_.emplace_back(Mat3::Zero());
   finalized_ = false;
   return static_cast<int>(bodies_.size()) - 1;
+}
+
+std::vector<int> DemSystem::removeBodies(const std::vector<char>& remove) {
+  if (remove.size() != bodies_.size())
+    throw InputError("DemSystem::removeBodies: one flag per body is needed");
+  std::vector<int> index(bodies_.size(), -1);
+  int kept = 0;
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    if (remove[i]) continue;
+    index[i] = kept;
+    bodies_[kept] = bodies_[i];
+    force_[kept] = force_[i];
+    torque_[kept] = torque_[i];
+    contactMoment_[kept] = contactMoment_[i];
+    if (i < extForce_.size()) extForce_[kept] = extForce_[i];
+    if (i < extTorque_.size()) extTorque_[kept] = extTorque_[i];
+    ++kept;
+  }
+  if (kept == static_cast<int>(bodies_.size())) return index;
+  bodies_.resize(kept);
+  force_.resize(kept);
+  torque_.resize(kept);
+  contactMoment_.resize(kept);
+  if (!extForce_.empty()) extForce_.resize(kept);
+  if (!extTorque_.empty()) extTorque_.resize(kept);
+  // The springs are keyed by body indices (historyKey): renumber those of kept pairs.
+  std::unordered_map<std::uint64_t, std::vector<HistoryEntry>> history;
+  for (auto& [key, entries] : impl_->history) {
+    const int a = static_cast<int>(key >> 36), b = static_cast<int>((key >> 5) & 0x7FFFFFFF);
+    const int shift = static_cast<int>(key & 31);
+    const bool wall = b >= static_cast<int>(index.size());  // body-wall keys carry n + wall
+    if (a >= static_cast<int>(index.size()) || index[a] < 0) continue;
+    if (!wall && index[b] < 0) continue;
+    const int nb = wall ? b - static_cast<int>(index.size()) + kept : index[b];
+    history.emplace(historyKey(index[a], nb, shift), std::move(entries));
+  }
+  impl_->history = std::move(history);
+  impl_->contactPairs.clear();
+  impl_->lubricationPairs.clear();
+  impl_->colloidPairs.clear();
+  return index;
 }
 
 void DemSystem::addWall(const Wall& wall) {

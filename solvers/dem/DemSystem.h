@@ -99,6 +99,12 @@ class DemSystem {
   int addBody(int shape, int material, const Vec3& position, const Quat& orientation,
               BodyKind kind = BodyKind::Free);
   void addWall(const Wall& wall);
+  /// Removes the bodies with remove[i] != 0 (remove: one entry per body) between steps, keeping
+  /// the order of the others and their state: forces of the last evaluation, the contacts'
+  /// springs between kept bodies. Returns, per old index, the new one (-1: removed). Bodies may
+  /// also be added between steps (addBody); both are how an open scene (washcoating's inlet and
+  /// outlet) changes its bodies.
+  std::vector<int> removeBodies(const std::vector<char>& remove);
   const std::vector<Wall>& walls() const { return walls_; }
   /// Sliding velocity of plane wall w (its normal part is dropped).
   void setWallVelocity(size_t w, const Vec3& v) {

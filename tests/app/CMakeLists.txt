@@ -98,7 +98,14 @@ hfdib_app_test(coupled_wall_shear 0 "done: 20 steps" run ${CASES}/coupled_wall_s
 file(GLOB EXAMPLE_CASES ${PROJECT_SOURCE_DIR}/assets/cases/*/*.toml)
 foreach(c ${EXAMPLE_CASES})
   get_filename_component(stem ${c} NAME_WE)
-  hfdib_app_test(example_${stem} 0 "dry run: case is valid" run ${c} -o @OUT@ --dry-run)
+  if(c MATCHES "/washcoat/")
+    # Washcoat cases read a wall made by synthwall and ct2vdb (app_washcoat_wall, below).
+    hfdib_app_test(example_${stem} 0 "dry run: case is valid" run ${c} -o @OUT@ --dry-run
+      --set "washcoat.wall_file=\"${OUT}/washcoat_wall/open.vdb\"")
+    set_tests_properties(app_example_${stem} PROPERTIES FIXTURES_REQUIRED washcoat_wall)
+  else()
+    hfdib_app_test(example_${stem} 0 "dry run: case is valid" run ${c} -o @OUT@ --dry-run)
+  endif()
 endforeach()
 
 # hfdib synthwall -> hfdib ct2vdb round trip (the synthetic wall's porosity comes back).
@@ -313,3 +320,35 @@ foreach(mode term kill full)
   set_tests_properties(app_fault_${mode} PROPERTIES LABELS app TIMEOUT 300
     PASS_REGULAR_EXPRESSION "PASS: " SKIP_RETURN_CODE 77)
 endforeach()
+
+# Washcoating (docs/WASHCOAT.md): a 20 um slice of an open wall section made by synthwall and
+# ct2vdb, slurry fed through it for 250 steps; the mass balance is checked row by row.
+set(WASHCOAT_CASE ${PROJECT_SOURCE_DIR}/assets/cases/washcoat/open_section_ci.toml)
+set(WASHCOAT_WALL ${OUT}/washcoat_wall/open.vdb)
+add_test(NAME app_washcoat_wall COMMAND bash -c "set -e; rm -rf ${OUT}/washcoat_wall; mkdir -p ${OUT}/washcoat_wall; \
+  ${HFDIB_BIN} synthwall -o ${OUT}/washcoat_wall/open.tif --section open --voxels 48 48 48 --voxel-size 0.5e-6 \
+    --porosity 0.5 --pore-size 8e-6 --thickness 20e-6 --channel 0 --large-pore 10e-6; \
+  ${HFDIB_BIN} ct2vdb ${OUT}/washcoat_wall/open.tif -o ${WASHCOAT_WALL} --voxel-size 0.5e-6 --half-width 8 --no-psd; \
+  ${HFDIB_BIN} ct2vdb ${OUT}/washcoat_wall/open.tif -o ${OUT}/washcoat_wall/narrow.vdb --voxel-size 0.5e-6 --half-width 3 --no-psd; \
+  test -s ${WASHCOAT_WALL}")
+set_tests_properties(app_washcoat_wall PROPERTIES LABELS app TIMEOUT 120 FIXTURES_SETUP washcoat_wall)
+add_test(NAME app_washcoat_run COMMAND bash -c "set -e; rm -rf ${OUT}/washcoat_run; \
+  ${HFDIB_BIN} run ${WASHCOAT_CASE} -o ${OUT}/washcoat_run --set washcoat.wall_file=\\\"${WASHCOAT_WALL}\\\" \
+    --set time.max_steps=250 2>&1 | tee ${OUT}/washcoat_run.log; \
+  grep -q 'mass balance exact' ${OUT}/washcoat_run.log; \
+  /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_washcoat.py ${OUT}/washcoat_run 10")
+set_tests_properties(app_washcoat_run PROPERTIES LABELS app TIMEOUT 300 FIXTURES_REQUIRED washcoat_wall)
+# Bad inputs, each refused before anything is written (exit 2, the key named).
+function(hfdib_washcoat_refusal name regex)
+  hfdib_app_test(${name} 2 "${regex}" run ${WASHCOAT_CASE} -o @OUT@ --dry-run
+    --set "washcoat.wall_file=\"${WASHCOAT_WALL}\"" ${ARGN})
+  set_tests_properties(app_${name} PROPERTIES FIXTURES_REQUIRED washcoat_wall)
+endfunction()
+hfdib_washcoat_refusal(washcoat_missing_wall "washcoat.wall_file '.*nowhere.vdb'" --set "washcoat.wall_file=\"nowhere.vdb\"")
+hfdib_washcoat_refusal(washcoat_narrow_band "narrow band is .* write it with 'hfdib ct2vdb --half-width [0-9]+'" --set "washcoat.wall_file=\"${OUT}/washcoat_wall/narrow.vdb\"")
+hfdib_washcoat_refusal(washcoat_not_inlet "boundary.z_min.type must be \"inlet\"" --set "boundary.z_min.type=\"wall\"" --set "boundary.z_min.velocity=[0, 0, 0]")
+hfdib_washcoat_refusal(washcoat_small_particles "washcoat.d10 = .* is below 4 fluid cells .*smallest particle" --set washcoat.d10=1.5e-6)
+hfdib_washcoat_refusal(washcoat_large_particles "particles larger than half the channel across" --set washcoat.d90=13e-6 --set washcoat.d10=2.5e-6)
+hfdib_washcoat_refusal(washcoat_no_inlet_channel "leaves no inlet channel" --set "washcoat.wall_offset=[0, 0, 2e-6]")
+hfdib_washcoat_refusal(washcoat_no_material "washcoat.particle_material is not set" --set "washcoat.particle_material=\"\"")
+hfdib_app_test(washcoat_restart 2 "washcoat runs cannot be restarted yet" run ${WASHCOAT_CASE} -o @OUT@ --restart latest)

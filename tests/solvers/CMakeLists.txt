@@ -28,6 +28,13 @@ hfdib_add_test(NAME dem_colloid_laws LABEL validation TIMEOUT 60 SOURCES dem/tes
   LIBS hfdib_dem)
 hfdib_add_test(NAME dem_colloid_shapes LABEL validation TIMEOUT 120
   SOURCES dem/test_dem_colloid_shapes.cc LIBS hfdib_dem)
+# At a filter wall: sphere-plate and sphere-surface colloidal forces, adhesion pull-off, bodies
+# removed mid-run (docs/WASHCOAT.md).
+hfdib_add_test(NAME dem_wall_forces LABEL validation TIMEOUT 300
+  SOURCES dem/test_dem_wall_forces.cc LIBS hfdib_dem)
+hfdib_add_test(NAME washcoat_slurry LABEL unit SOURCES washcoat/test_slurry.cc LIBS hfdib_washcoat)
+hfdib_add_test(NAME coupling_renumber LABEL unit TIMEOUT 120 SOURCES coupling/test_renumber.cc
+  LIBS hfdib_run)
 # HFDIB coupling (issue 5, docs/METHOD.md "Immersed bodies").
 hfdib_add_test(NAME coupling_indicator LABEL unit SOURCES coupling/test_indicator.cc
   LIBS hfdib_run hfdib_geometry)
