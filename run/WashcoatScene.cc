@@ -13,6 +13,7 @@
 #include "engine/PngImage.h"
 #include "geometry/BodyFrame.h"
 #include "geometry/MassProperties.h"
+#include "geometry/SceneWriter.h"
 #include "geometry/Shapes.h"
 #include "run/CoupledRun.h"
 #include "solvers/coupling/CoupledSystem.h"
@@ -394,6 +395,28 @@ void WashcoatScene::writeSlices(const std::string& dir) const {
   writePng(dir + "/slice_across_flow.png", across);
 }
 
+void WashcoatScene::writeScene(const std::string& dir) const {
+  // washcoat_scene.vdb for Blender / Houdini: the wall (`wall`), the deposit as one level set
+  // (`particles`, its fog `density`) and as points with radius (`bodies`: P, pscale, id).
+  SceneFrame frame;
+  frame.time_s = time_;
+  frame.wall = translatedLevelSet(wall_, wallCentre_);
+  const std::vector<dem::RigidBody>& bodies = dem_->bodies();
+  for (size_t i = 1; i < particles_.size() && i < bodies.size(); ++i) {
+    if (!particles_[i].deposited) continue;
+    SceneBody b;
+    b.shape = dem_->shapes()[bodies[i].shape].levelSet;
+    b.pose = RigidPose{bodies[i].rotation(), bodies[i].state.position};
+    b.id = int(particles_[i].serial);
+    frame.bodies.push_back(std::move(b));
+  }
+  if (frame.bodies.empty()) {
+    logger().info("washcoat: no deposit, so no washcoat_scene.vdb");
+    return;
+  }
+  writeSceneVdb(dir + "/washcoat_scene.vdb", frame);
+}
+
 void WashcoatScene::finish(const std::string& dir) {
   const std::vector<dem::RigidBody>& bodies = dem_->bodies();
   const double thickness = zOut_ - zIn_, dMax = s_.classes.back().diameter;
@@ -433,6 +456,7 @@ void WashcoatScene::finish(const std::string& dir) {
   }
   writeFileAtomic(dir + "/particles.csv", all.str());
   writeSlices(dir);
+  writeScene(dir);
   const double area = s_.box[0] * s_.box[1], binDepth = thickness / s_.bins;
   std::ostringstream profile;
   profile << "depth_lo_m,depth_hi_m,deposit_volume_m3,deposit_fraction,pore_fraction,"

@@ -80,6 +80,8 @@ class WashcoatScene {
   double pressureDrop(const FluidSolver& fluid) const;
   /// slice_along_flow.png, slice_across_flow.png.
   void writeSlices(const std::string& dir) const;
+  /// washcoat_scene.vdb: the wall, the deposit as a level set and as points.
+  void writeScene(const std::string& dir) const;
   double wallGap(const Vec3& x, double radius) const;
 
   WashcoatSetup s_;

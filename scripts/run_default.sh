@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds HFDIB-VDB and runs the default scene (lid-driven cavity, Re = 100) into ./out/cavity.
+# Installs the Debian packages, builds HFDIB-VDB and runs the default scene: washcoating, alumina
+# slurry pushed through a synthetic open filter-wall section, into ./out/washcoat_open
+# (scripts/run_washcoat.sh, docs/WASHCOAT.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/build.sh
-./build/apps/hfdib/hfdib run assets/cases/fluid/cavity_re100.toml -o out/cavity "$@"
+exec ./scripts/run_washcoat.sh "$@"

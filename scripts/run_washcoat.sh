@@ -13,6 +13,11 @@ $B ct2vdb out/washcoat_wall/open.tif -o out/washcoat_wall/open.vdb --voxel-size 
   --half-width 8 --no-psd
 $B run assets/cases/washcoat/open_section_ci.toml -o out/washcoat_open \
   --set "washcoat.wall_file=\"$PWD/out/washcoat_wall/open.vdb\"" "$@"
+# The charts need Debian's python3-matplotlib (not needed by the build or the tests).
+if ! /usr/bin/python3 -c "import matplotlib" 2>/dev/null && [ "$(id -u)" -eq 0 ]; then
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends python3-matplotlib \
+    > /dev/null 2>&1 || true
+fi
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   /usr/bin/python3 scripts/plot_washcoat.py out/washcoat_open
 else

@@ -111,6 +111,22 @@ std::vector<WorkItem> DemSystem::gatherWork(double margin, PairCache& cache) con
   return items;
 }
 
+namespace {
+/// Whether the smaller of two bodies, much smaller than the other (a particle and a filter wall),
+/// lies farther than `margin` from the larger one: its centre's distance in the larger one's
+/// level set, less its bounding radius and a voxel, exceeds the margin (a signed distance is
+/// 1-Lipschitz; beyond the band the level set reads its band, which is less than the distance).
+/// One lookup instead of testing every cluster of the large body's surface points.
+bool farApart(const PlacedBody& a, const PlacedBody& b, double margin) {
+  const bool aSmall = a.shape->boundingRadius < b.shape->boundingRadius;
+  const PlacedBody& small = aSmall ? a : b;
+  const PlacedBody& large = aSmall ? b : a;
+  if (large.shape->boundingRadius < 4 * small.shape->boundingRadius) return false;
+  const double d = large.field().distance(small.pose.position_m);
+  return d - small.shape->boundingRadius - large.shape->levelSet.voxelSize() > margin;
+}
+}  // namespace
+
 ItemRegions DemSystem::itemRegions(const WorkItem& item, const NarrowPhaseOptions& npo) const {
   const RigidBody& a = bodies_[item.a];
   const ContactShape& sa = shapes_[a.shape];
@@ -136,6 +152,7 @@ ItemRegions DemSystem::itemRegions(const WorkItem& item, const NarrowPhaseOption
   const double rb = options_.closedFormSpheres ? sb.sphereRadius : 0.0;
   out.other = pb.field();
   out.closedForm = ra > 0 && rb > 0;
+  if (!out.closedForm && farApart(pa, pb, npo.margin)) return out;
   out.regions = out.closedForm
                     ? contactSphereSphere(pa.pose.position_m, ra, pb.pose.position_m, rb, npo)
                     : contactBodyBody(pa, pb, npo);

@@ -35,6 +35,12 @@ hfdib_add_test(NAME dem_wall_forces LABEL validation TIMEOUT 300
 hfdib_add_test(NAME washcoat_slurry LABEL unit SOURCES washcoat/test_slurry.cc LIBS hfdib_washcoat)
 hfdib_add_test(NAME coupling_renumber LABEL unit TIMEOUT 120 SOURCES coupling/test_renumber.cc
   LIBS hfdib_run)
+hfdib_add_test(NAME washcoat_pack_permeability LABEL validation TIMEOUT 900
+  FILTER "PackPermeability.CarmanKozeny" SOURCES washcoat/test_pack_permeability.cc
+  LIBS hfdib_run hfdib_geometry)
+hfdib_add_test(NAME washcoat_pack_permeability LABEL long TIMEOUT 7200
+  FILTER "PackPermeability.Fine" SOURCES washcoat/test_pack_permeability.cc
+  LIBS hfdib_run hfdib_geometry)
 # HFDIB coupling (issue 5, docs/METHOD.md "Immersed bodies").
 hfdib_add_test(NAME coupling_indicator LABEL unit SOURCES coupling/test_indicator.cc
   LIBS hfdib_run hfdib_geometry)
