@@ -165,11 +165,10 @@ RunSummary runWashcoatCase(const ParameterSet& params, const RunOptions& options
   hooks.changeBodies = [scene](FluidSolver& f, dem::DemCase& dc, coupling::CoupledSystem& c) {
     scene->afterStep(f, dc, c);
   };
-  std::string dir;
-  hooks.finish = [&dir](const std::string& d) { dir = d; };
-  const RunSummary summary = runCoupledCase(params, options, hooks);
-  if (!options.dryRun) scene->finish(dir);
-  return summary;
+  // The report reads the DEM's bodies, which live as long as the coupled run: written from its
+  // finish hook, not after it returns.
+  hooks.finish = [scene](const std::string& d) { scene->finish(d); };
+  return runCoupledCase(params, options, hooks);
 }
 
 }  // namespace hfdib::washcoat
