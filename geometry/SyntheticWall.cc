@@ -128,6 +128,16 @@ WallSectionReport writeWallSectionTiff(const std::string& path, const WallSectio
   report.wallEnd = margin + wall;
   std::vector<std::uint8_t> solid(size_t(s.dims[0]) * s.dims[1] * s.dims[2], 0);
   addGrains(s, report.wallBegin, report.wallEnd, solid);
+  // A permeable skin: its own grain model (finer grains, same porosity, another seed).
+  std::vector<std::uint8_t> skinSolid;
+  if (spec.closed && spec.skinPoreSize_m > 0) {
+    SyntheticWallSpec fine = s;
+    fine.meanPoreChord_m = spec.skinPoreSize_m;
+    fine.seed = s.seed + 1;
+    checkSpec(fine);
+    skinSolid.assign(solid.size(), 0);
+    addGrains(fine, report.wallBegin, report.wallBegin + skin, skinSolid);
+  }
   // The large pore: a cylinder along the wall normal through the whole wall, centred laterally;
   // closed: a dense skin over the inlet face (z = wallBegin) caps it.
   const double cx = 0.5 * s.dims[0], cy = 0.5 * s.dims[1];
@@ -138,7 +148,8 @@ WallSectionReport writeWallSectionTiff(const std::string& path, const WallSectio
         auto& v = solid[(size_t(z) * s.dims[1] + y) * s.dims[0] + x];
         const double dx = x + 0.5 - cx, dy = y + 0.5 - cy;
         if (dx * dx + dy * dy < poreRadius * poreRadius) v = 0;
-        if (z < report.wallBegin + skin) v = 1;
+        if (z < report.wallBegin + skin)
+          v = skinSolid.empty() ? 1 : skinSolid[(size_t(z) * s.dims[1] + y) * s.dims[0] + x];
         wallPore += !v;
       }
   report.porosityWall = double(wallPore) / (double(wall) * s.dims[0] * s.dims[1]);

@@ -35,7 +35,8 @@ double writeSyntheticWallTiff(const std::string& path, const SyntheticWallSpec& 
 /// free channel layer (pore), the wall slab (grain model of `wall`, faces flat), a free channel
 /// layer. One large cylindrical pore along z, centred in x and y, crosses the whole wall; closed:
 /// a dense skin of skinThickness_m over the whole inlet face (z = wallBegin) caps it, so no pore
-/// connects the two faces. wall.dims[2] is replaced by the slab and the two channels.
+/// connects the two faces (a permeable skin with skinPoreSize_m: its pores only). wall.dims[2] is
+/// replaced by the slab and the two channels.
 struct WallSectionSpec {
   SyntheticWallSpec wall;
   double thickness_m = 300e-6;         ///< wall slab along z
@@ -43,6 +44,10 @@ struct WallSectionSpec {
   double largePoreDiameter_m = 50e-6;  ///< the large pore channel through the wall
   bool closed = false;
   double skinThickness_m = 10e-6;  ///< closed sections only
+  /// Closed sections: the skin's own mean pore chord (a grain model at the wall's porosity, its
+  /// grains finer), so that the carrier passes and particles larger than its pores do not (the
+  /// real closed structure); 0: a dense skin with no through-flow.
+  double skinPoreSize_m = 0;
 };
 
 struct WallSectionReport {

@@ -34,8 +34,9 @@ void declareWashcoatParameters(ParameterSet& p) {
                   "'hfdib ct2vdb' output; relative to the case file's folder (required).");
   p.declareString("washcoat.wall_grid", "wall", "Washcoat runs: the wall's grid name in the file.");
   p.declareVec3("washcoat.wall_offset", {0, 0, 0}, -1e9, 1e9, "m",
-                "Washcoat runs: where the wall file's origin is placed in the fluid box (the flow "
-                "runs along +z from the inlet at z = 0).");
+                "Washcoat runs: where the low corner of the wall file's volume (its first "
+                "voxel's low corner: the file origin less half a voxel) is placed in the fluid "
+                "box; the flow runs along +z from the inlet at z = 0.");
   p.declareString("washcoat.wall_material", "",
                   "Washcoat runs: the [material.NAME] of the wall (contact, adhesion, colloidal "
                   "forces; required).");

@@ -13,6 +13,7 @@
 #include "engine/PngImage.h"
 #include "geometry/BodyFrame.h"
 #include "geometry/MassProperties.h"
+#include "geometry/PoreSize.h"
 #include "geometry/SceneWriter.h"
 #include "geometry/Shapes.h"
 #include "run/CoupledRun.h"
@@ -55,9 +56,13 @@ void WashcoatScene::placeWall(dem::DemCase& dc) {
         "the wall must be at least as fine as the grid it is coupled to (ct2vdb at the scan's "
         "voxel, or coarser fluid cells)",
         s_.wallFile, file.voxelSize(), h));
-  // Centred at its centroid (an exact shift of the transform), kept in the file's axes.
+  // Centred at its centroid (an exact shift of the transform), kept in the file's axes. A level
+  // set's voxel centres sit at index x voxel (ct2vdb: voxel i of the scan covers
+  // [(i - 1/2) v, (i + 1/2) v]), so the volume's low corner is half a voxel below the file's
+  // origin: it goes to washcoat.wall_offset, and a scan as wide as the box fills it exactly
+  // (placed at the origin instead, a half-voxel slit along two side walls let the carrier by).
   const MassProperties mass = computeMassProperties(file);
-  wallCentre_ = mass.centroid_m + s_.wallOffset;
+  wallCentre_ = mass.centroid_m + s_.wallOffset + Vec3::Constant(0.5 * file.voxelSize());
   wall_ = translatedLevelSet(file, -mass.centroid_m);
   wallSampler_ = std::make_unique<LevelSetSampler>(wall_);
   const double dMin = s_.classes.front().diameter;
@@ -129,6 +134,7 @@ void WashcoatScene::start(FluidSolver& fluid, dem::DemSystem& dem) {
       }
   }
   for (int b = 0; b < s_.bins; ++b) poreFraction_[b] /= std::max(1LL, samples[b]);
+  checkThroughPath();
   lastInjection_ = s_.injectionStart;
   dpLast_ = pressureDrop(fluid);
   logger().info("washcoat: wall from {} ({} voxels of {:.4g} m), faces at z = {:.4g} and "
@@ -138,6 +144,36 @@ void WashcoatScene::start(FluidSolver& fluid, dem::DemSystem& dem) {
                 s_.wallFile, wall_.activeVoxelCount(), wall_.voxelSize(), zIn_, zOut_, thickness,
                 s_.superficialVelocity, s_.sizes.d10, s_.sizes.d50, s_.sizes.d90,
                 s_.classes.size(), s_.solidsFraction, s_.stick ? "stick" : "contact");
+}
+
+void WashcoatScene::checkThroughPath() {
+  // The wall's pore space between its faces at the fluid cells (centres' distance > 0): it must
+  // connect them for the carrier (else exit 2); the percolation diameter is the largest sphere
+  // that crosses (geometry/PoreSize.h; the box's sides count as pore there, so it is an upper
+  // bound next to side walls).
+  const double h = s_.h;
+  PoreMask mask;
+  mask.dims = {int(std::lround(s_.box[0] / h)), int(std::lround(s_.box[1] / h)),
+               std::max(1, int(std::ceil((zOut_ - zIn_) / h)))};
+  mask.voxelSize_m = h;
+  mask.pore.assign(size_t(mask.dims[0]) * mask.dims[1] * mask.dims[2], 0);
+  for (int k = 0; k < mask.dims[2]; ++k)
+    for (int j = 0; j < mask.dims[1]; ++j)
+      for (int i = 0; i < mask.dims[0]; ++i) {
+        const Vec3 x((i + 0.5) * h, (j + 0.5) * h, zIn_ + (k + 0.5) * h);
+        mask.pore[mask.index(i, j, k)] = wallSampler_->distance(x - wallCentre_) > 0;
+      }
+  const std::int32_t r2 = percolationSquaredRadius(mask, squaredDistanceToSolid(mask))[2];
+  if (r2 < 0)
+    throw InputError(fmt::format(
+        "washcoat.wall_file '{}': the wall's pore space does not connect its inlet and outlet "
+        "faces (z = {:.4g} and {:.4g} m) at the fluid cells of {:.4g} m: no through-path for the "
+        "carrier (percolation diameter 0); use a permeable wall or finer cells",
+        s_.wallFile, zIn_, zOut_, h));
+  percolationDiameter_ = std::max(0.0, diameterVoxels(r2)) * h;
+  logger().info("washcoat: percolation diameter of the wall along the flow {:.3g} m (the largest "
+                "sphere that crosses it; d10 = {:.3g} m)",
+                percolationDiameter_, s_.sizes.d10);
 }
 
 double WashcoatScene::wallGap(const Vec3& x, double radius) const {
@@ -482,6 +518,7 @@ void WashcoatScene::finish(const std::string& dir) {
   };
   nlohmann::json j;
   j["wall"] = {{"file", s_.wallFile},
+               {"percolation_diameter_m", percolationDiameter_},
                {"grid", s_.wallGrid},
                {"offset_m", {s_.wallOffset.x(), s_.wallOffset.y(), s_.wallOffset.z()}},
                {"inlet_face_z_m", zIn_},

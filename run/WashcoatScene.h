@@ -83,6 +83,8 @@ class WashcoatScene {
   /// washcoat_scene.vdb: the wall, the deposit as a level set and as points.
   void writeScene(const std::string& dir) const;
   double wallGap(const Vec3& x, double radius) const;
+  /// InputError when the wall's pores do not connect its faces; sets percolationDiameter_.
+  void checkThroughPath();
 
   WashcoatSetup s_;
   std::string dir_;
@@ -90,6 +92,7 @@ class WashcoatScene {
   Vec3 wallCentre_ = Vec3::Zero();
   std::unique_ptr<LevelSetSampler> wallSampler_;
   double zIn_ = 0, zOut_ = 0;  ///< the wall's inlet and outlet faces, m
+  double percolationDiameter_ = 0;  ///< of the wall's pores along z, m
   std::vector<double> poreFraction_;  ///< per depth bin
   std::vector<std::string> classShapes_;
   std::vector<Particle> particles_;  ///< per DEM body (index 0: the wall, unused)

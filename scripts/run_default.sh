@@ -4,4 +4,4 @@
 # (scripts/run_washcoat.sh, docs/WASHCOAT.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exec ./scripts/run_washcoat.sh "$@"
+exec ./scripts/run_washcoat.sh open "$@"

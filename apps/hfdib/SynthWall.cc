@@ -44,6 +44,11 @@ std::function<int()> addSynthWallCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--skin", o->spec.skinThickness_m, "Closed section: skin thickness in metres")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--skin-pore-size", o->spec.skinPoreSize_m,
+                  "Closed section: mean pore chord of a permeable skin in metres (finer grains "
+                  "at the wall's porosity: the carrier passes, particles larger than the pores "
+                  "do not); default 0: a dense skin")
+      ->check(CLI::NonNegativeNumber);
   return [cmd, o]() -> int {
     if (!*cmd) return -1;
     SyntheticWallSpec& s = o->spec.wall;

@@ -330,6 +330,9 @@ add_test(NAME app_washcoat_wall COMMAND bash -c "set -e; rm -rf ${OUT}/washcoat_
     --porosity 0.5 --pore-size 8e-6 --thickness 20e-6 --channel 0 --large-pore 10e-6; \
   ${HFDIB_BIN} ct2vdb ${OUT}/washcoat_wall/open.tif -o ${WASHCOAT_WALL} --voxel-size 0.5e-6 --half-width 8 --no-psd; \
   ${HFDIB_BIN} ct2vdb ${OUT}/washcoat_wall/open.tif -o ${OUT}/washcoat_wall/narrow.vdb --voxel-size 0.5e-6 --half-width 3 --no-psd; \
+  ${HFDIB_BIN} synthwall -o ${OUT}/washcoat_wall/dense.tif --section closed --voxels 48 48 48 --voxel-size 0.5e-6 \
+    --porosity 0.5 --pore-size 8e-6 --thickness 20e-6 --channel 0 --large-pore 10e-6 --skin 4e-6; \
+  ${HFDIB_BIN} ct2vdb ${OUT}/washcoat_wall/dense.tif -o ${OUT}/washcoat_wall/dense.vdb --voxel-size 0.5e-6 --half-width 8 --no-psd; \
   test -s ${WASHCOAT_WALL}")
 set_tests_properties(app_washcoat_wall PROPERTIES LABELS app TIMEOUT 120 FIXTURES_SETUP washcoat_wall)
 add_test(NAME app_washcoat_run COMMAND bash -c "set -e; rm -rf ${OUT}/washcoat_run; \
@@ -346,9 +349,21 @@ function(hfdib_washcoat_refusal name regex)
 endfunction()
 hfdib_washcoat_refusal(washcoat_missing_wall "washcoat.wall_file '.*nowhere.vdb'" --set "washcoat.wall_file=\"nowhere.vdb\"")
 hfdib_washcoat_refusal(washcoat_narrow_band "narrow band is .* write it with 'hfdib ct2vdb --half-width [0-9]+'" --set "washcoat.wall_file=\"${OUT}/washcoat_wall/narrow.vdb\"")
+hfdib_washcoat_refusal(washcoat_no_through_path "does not connect its inlet and outlet faces .* no through-path for the carrier \\(percolation diameter 0\\)" --set "washcoat.wall_file=\"${OUT}/washcoat_wall/dense.vdb\"")
 hfdib_washcoat_refusal(washcoat_not_inlet "boundary.z_min.type must be \"inlet\"" --set "boundary.z_min.type=\"wall\"" --set "boundary.z_min.velocity=[0, 0, 0]")
 hfdib_washcoat_refusal(washcoat_small_particles "washcoat.d10 = .* is below 4 fluid cells .*smallest particle" --set washcoat.d10=1.5e-6)
 hfdib_washcoat_refusal(washcoat_large_particles "particles larger than half the channel across" --set washcoat.d90=13e-6 --set washcoat.d10=2.5e-6)
 hfdib_washcoat_refusal(washcoat_no_inlet_channel "leaves no inlet channel" --set "washcoat.wall_offset=[0, 0, 2e-6]")
 hfdib_washcoat_refusal(washcoat_no_material "washcoat.particle_material is not set" --set "washcoat.particle_material=\"\"")
 hfdib_app_test(washcoat_restart 2 "washcoat runs cannot be restarted yet" run ${WASHCOAT_CASE} -o @OUT@ --restart latest)
+# A closed section's permeable skin: the carrier percolates through it (percolation diameter
+# along z above 0) but only through pores finer than the slurry's d10 (2.1 um); a dense skin
+# lets nothing through.
+add_test(NAME app_synthwall_permeable_skin COMMAND bash -c "set -e; rm -rf ${OUT}/skin; mkdir -p ${OUT}/skin; \
+  for s in dense porous; do \
+    extra=''; if [ $s = porous ]; then extra='--skin-pore-size 2e-6'; fi; \
+    ${HFDIB_BIN} synthwall -o ${OUT}/skin/$s.tif --section closed --voxels 48 48 48 --voxel-size 0.5e-6 \
+      --porosity 0.5 --pore-size 8e-6 --thickness 20e-6 --channel 0 --large-pore 10e-6 --skin 4e-6 $extra; \
+    ${HFDIB_BIN} ct2vdb ${OUT}/skin/$s.tif -o ${OUT}/skin/$s.vdb --voxel-size 0.5e-6 --report ${OUT}/skin/$s.json; done; \
+  python3 -c \"import json,sys; d=json.load(open(sys.argv[1]))['pore_size_distribution']['percolation_diameter_m'][2]; p=json.load(open(sys.argv[2]))['pore_size_distribution']['percolation_diameter_m'][2]; print('percolation along z: dense', d, 'porous', p); assert d == 0 and 0 < p < 2.1e-6, (d, p)\" ${OUT}/skin/dense.json ${OUT}/skin/porous.json")
+set_tests_properties(app_synthwall_permeable_skin PROPERTIES LABELS app TIMEOUT 120)
