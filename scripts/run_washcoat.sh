@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds HFDIB-VDB and runs a washcoating scene into ./out/washcoat_SECTION (docs/WASHCOAT.md):
 # alumina slurry (d50 = 3 um) pushed through a 20 um slice of a synthetic filter-wall section
-# made by `hfdib synthwall` and `hfdib ct2vdb`; about 9 minutes on 2 cores.
+# made by `hfdib synthwall` and `hfdib ct2vdb`; on 2 cores about 7 minutes (open) or 15 (closed:
+# the skin's fine pores shorten the step) after the build.
 #   scripts/run_washcoat.sh [open|closed] [extra `hfdib run` options]
 # open: a large pore through the wall; closed: the same pore capped by a skin whose pores pass
 # the carrier but not the particles.
