@@ -354,6 +354,7 @@ hfdib_washcoat_refusal(washcoat_not_inlet "boundary.z_min.type must be \"inlet\"
 hfdib_washcoat_refusal(washcoat_small_particles "washcoat.d10 = .* is below 4 fluid cells .*smallest particle" --set washcoat.d10=1.5e-6)
 hfdib_washcoat_refusal(washcoat_large_particles "particles larger than half the channel across" --set washcoat.d90=13e-6 --set washcoat.d10=2.5e-6)
 hfdib_washcoat_refusal(washcoat_no_inlet_channel "leaves no inlet channel" --set "washcoat.wall_offset=[0, 0, 2e-6]")
+hfdib_washcoat_refusal(washcoat_solids_fraction "key 'washcoat.solids_fraction' = 0.5 is out of range; allowed: \\[0, 0.3\\]" --set washcoat.solids_fraction=0.5)
 hfdib_washcoat_refusal(washcoat_no_material "washcoat.particle_material is not set" --set "washcoat.particle_material=\"\"")
 hfdib_app_test(washcoat_restart 2 "washcoat runs cannot be restarted yet" run ${WASHCOAT_CASE} -o @OUT@ --restart latest)
 # A closed section's permeable skin: the carrier percolates through it (percolation diameter
