@@ -64,6 +64,12 @@ class ParameterSet {
   const std::vector<ParamGroup>& groups() const { return groups_; }
   /// Where a key got its value: "case.toml:12", "--set KEY", or "" for the default.
   std::string origin(const std::string& key) const;
+  /// origin(key) followed by ": " ("case.toml:12: "), or "" for a default: the prefix of an
+  /// error message about the key.
+  std::string originPrefix(const std::string& key) const {
+    const std::string o = origin(key);
+    return o.empty() ? "" : o + ": ";
+  }
   /// Where the table [group.name] starts ("case.toml:7"), or "" if unknown.
   std::string groupOrigin(const std::string& group, const std::string& name) const;
   bool isDeclared(const std::string& key) const { return index_.count(key) > 0; }

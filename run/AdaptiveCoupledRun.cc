@@ -54,22 +54,17 @@ struct Run {
   double regridSeconds = 0;
 };
 
-std::string at(const ParameterSet& p, const std::string& key) {
-  const std::string o = p.origin(key);
-  return o.empty() ? "" : o + ": ";
-}
-
 /// What the adaptive coupling does not have, refused by key.
 void refuseUnsupported(const ParameterSet& p, const CouplingParameters& cc) {
   if (cc.implicitUpdate)
     throw InputError(fmt::format("{}coupling.body_update = \"{}\": the adaptive grid "
                                  "(refinement.levels > 1) has the explicit update only",
-                                 at(p, "coupling.body_update"),
+                                 p.originPrefix("coupling.body_update"),
                                  p.getString("coupling.body_update")));
   if (cc.lubrication)
     throw InputError(fmt::format("{}coupling.lubrication = true: the adaptive grid "
                                  "(refinement.levels > 1) has no sub-grid lubrication yet",
-                                 at(p, "coupling.lubrication")));
+                                 p.originPrefix("coupling.lubrication")));
 }
 
 /// The grid at the bodies' current poses: the static criteria, the band of band + buffer around
@@ -124,7 +119,7 @@ Run buildRun(const ParameterSet& p, const RunOptions& options) {
     throw InputError(fmt::format(
         "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "
         "times of the explicit coupling with coupling.virtual_mass = {}",
-        at(p, "coupling.relaxation_fraction"), r.cc.relaxationFraction,
+        p.originPrefix("coupling.relaxation_fraction"), r.cc.relaxationFraction,
         r.bodies->maxStepOverRelaxation(), r.cc.virtualMass));
   const double h = r.fc.voxelSize;
   r.bodies->setBox({r.fc.cells[0] * h, r.fc.cells[1] * h, r.fc.cells[2] * h},

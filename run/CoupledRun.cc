@@ -148,14 +148,6 @@ dem::LubricationOptions lubricationOptions(const ParameterSet& p, double dynamic
   return couplingParameters(p).lubricationFor(dynamicViscosity, voxelSize);
 }
 
-namespace {
-/// "case.toml:12: " where a key was set, or "".
-std::string at(const ParameterSet& p, const std::string& key) {
-  const std::string o = p.origin(key);
-  return o.empty() ? "" : o + ": ";
-}
-}  // namespace
-
 namespace detail {
 
 /// The coupling's messages name bodies by index ("body 3"); this names them by their table
@@ -181,7 +173,7 @@ void checkNoFluidGravity(const ParameterSet& p, const FluidCase& fc) {
   if (gn == 0) return;
   const double along = (f[0] * g[0] + f[1] * g[1] + f[2] * g[2]) / gn;
   if (std::abs(along) <= 1e-12 * gn) return;
-  throw InputError(at(p, "fluid.body_force") +
+  throw InputError(p.originPrefix("fluid.body_force") +
                    fmt::format("fluid.body_force = [{}, {}, {}] has a component {:.4g} m/s^2 along "
                                "dem.gravity = [{}, {}, {}]: in a coupled run gravity acts on the "
                                "bodies only (their weight and the buoyancy -rho_f V g), the fluid "
@@ -291,7 +283,7 @@ double diffusionLimitedStep(const FluidCase& fc, double diffusionMax) {
 void checkFixedStepDiffusion(const ParameterSet& p, const FluidCase& fc, double dt) {
   const double number = fc.kinematicViscosity * dt / (fc.voxelSize * fc.voxelSize);
   if (number <= kCouplingDiffusionMax) return;
-  throw InputError(at(p, "time.dt_fixed") +
+  throw InputError(p.originPrefix("time.dt_fixed") +
                    fmt::format("time.dt_fixed = {} s gives nu dt / h^2 = {:.4g}, above {}: the "
                                "immersed bodies' forcing converges over steps at a rate of about "
                                "1 / (nu dt / h^2) and is measured to lag or diverge beyond it "
@@ -374,7 +366,7 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
     throw InputError(fmt::format("{}coupling.lubrication_tangential = true needs "
                                  "coupling.body_update = \"implicit\" (the DEM's explicit "
                                  "sub-steps apply the normal squeeze only)",
-                                 at(p, "coupling.lubrication_tangential")));
+                                 p.originPrefix("coupling.lubrication_tangential")));
   if (!implicit) r.dem->system().setLubrication(lubrication);
   if (hooks.placeBodies) hooks.placeBodies(*r.dem);
   detail::checkCoupledGeometry(p, r.fc, *r.dem);
@@ -398,13 +390,13 @@ CoupledRun buildCoupledRun(const ParameterSet& p, const RunOptions& options,
   if (!coupling::ImmersedBoundary::gapFadeValid(gapFree, gapFull))
     throw InputError(fmt::format("{}coupling.gap_free_cells = {} must be below "
                                  "coupling.gap_full_cells = {} (or both 0: no fade)",
-                                 at(p, "coupling.gap_full_cells"), gapFree, gapFull));
+                                 p.originPrefix("coupling.gap_full_cells"), gapFree, gapFull));
   r.coupled->setGapFade(gapFree, gapFull);
   if (r.cc.relaxationFraction > r.coupled->maxStepOverRelaxation())
     throw InputError(fmt::format(
         "{}coupling.relaxation_fraction = {} exceeds {}, the longest stable step in relaxation "
         "times for coupling.body_update = \"{}\" (docs/VALIDATION.md)",
-        at(p, "coupling.relaxation_fraction"), r.cc.relaxationFraction,
+        p.originPrefix("coupling.relaxation_fraction"), r.cc.relaxationFraction,
         r.coupled->maxStepOverRelaxation(), implicit ? "implicit" : "explicit"));
   r.maxAcceleration = detail::reducedGravity(r.dem->system(), r.fc.density);
   return r;
@@ -435,7 +427,7 @@ void checkStabilityUpFront(const ParameterSet& p, const CoupledRun& r, double dt
     throw InputError(detail::nameBodies(e.what(), *r.dem, true));
   } catch (const SimulationError& e) {
     if (r.tc.dtFixed <= 0) throw;
-    throw InputError(at(p, "time.dt_fixed") +
+    throw InputError(p.originPrefix("time.dt_fixed") +
                      fmt::format("time.dt_fixed = {} s: {}", r.tc.dtFixed,
                                  detail::nameBodies(e.what(), *r.dem, false)));
   }

@@ -83,11 +83,6 @@ void declareWashcoatParameters(ParameterSet& p) {
 
 namespace {
 
-std::string at(const ParameterSet& p, const std::string& key) {
-  const std::string o = p.origin(key);
-  return o.empty() ? "" : o + ": ";
-}
-
 WashcoatSetup readSetup(const ParameterSet& p, const std::string& caseDir) {
   WashcoatSetup s;
   const std::string file = p.getString("washcoat.wall_file");
@@ -124,10 +119,10 @@ WashcoatSetup readSetup(const ParameterSet& p, const std::string& caseDir) {
     throw InputError(fmt::format(
         "{}washcoat runs push the slurry along +z: boundary.z_min.type must be \"inlet\" with "
         "boundary.z_min.velocity = [0, 0, U], U > 0 the superficial velocity",
-        at(p, "boundary.z_min.type")));
+        p.originPrefix("boundary.z_min.type")));
   if (fc.faces[5].type != BoundaryType::Outlet)
     throw InputError(fmt::format("{}washcoat runs need boundary.z_max.type = \"outlet\"",
-                                 at(p, "boundary.z_max.type")));
+                                 p.originPrefix("boundary.z_max.type")));
   s.superficialVelocity = fc.faces[4].velocity[2];
   s.h = fc.voxelSize;
   for (int a = 0; a < 3; ++a) s.box[a] = fc.cells[a] * fc.voxelSize;

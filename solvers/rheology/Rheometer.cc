@@ -51,11 +51,6 @@ void declareRheometerParameters(ParameterSet& p) {
 
 namespace {
 
-std::string at(const ParameterSet& p, const std::string& key) {
-  const std::string o = p.origin(key);
-  return o.empty() ? "" : o + ": ";
-}
-
 /// The keys and tables the rheometer writes itself may not come from the case.
 void refuseOwnedKeys(const ParameterSet& p) {
   const char* prefixes[] = {"boundary.", "dem.periodic_", "dem.box_", "dem.gravity", "time.end",
@@ -63,7 +58,7 @@ void refuseOwnedKeys(const ParameterSet& p) {
   for (const ParamSpec& s : p.specs())
     for (const char* prefix : prefixes)
       if (s.key.rfind(prefix, 0) == 0 && p.isSet(s.key))
-        throw InputError(at(p, s.key) + fmt::format(
+        throw InputError(p.originPrefix(s.key) + fmt::format(
             "key '{}' is set by the rheometer in a rheology case (case.solver = \"rheology\": "
             "plates at z_min / z_max, periodic x and y, time.end = rheometer.strain / "
             "rheometer.shear_rate); remove it", s.key));
@@ -84,7 +79,7 @@ void requireTable(const ParameterSet& p, const std::string& key, const std::stri
   if (name.empty() || std::find(names.begin(), names.end(), name) == names.end()) {
     std::string known;
     for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw InputError(at(p, key) + fmt::format("key '{}' = \"{}\" names no [{}.NAME] table (the "
+    throw InputError(p.originPrefix(key) + fmt::format("key '{}' = \"{}\" names no [{}.NAME] table (the "
                                               "case has: {})",
                                               key, name, group, known.empty() ? "none" : known));
   }
@@ -114,7 +109,7 @@ RheometerSetup configureRheometer(ParameterSet& p) {
   s.viscosity = p.getReal("fluid.viscosity");
   s.strain = p.getReal("rheometer.strain");
   if (!(s.viscosity > 0))
-    throw InputError(at(p, "fluid.viscosity") + "fluid.viscosity = 0: a rheometer needs a viscous "
+    throw InputError(p.originPrefix("fluid.viscosity") + "fluid.viscosity = 0: a rheometer needs a viscous "
                                                 "fluid");
   auto set = [&p](const std::string& key, const std::string& value) {
     p.applyOverride(key + "=" + value);
@@ -161,7 +156,7 @@ SeedingResult placeByCompression(dem::DemCase& demCase, const ParameterSet& p,
     return c.name == shapeName;
   });
   if (shape == shapes.end())
-    throw InputError(at(p, "rheometer.shape") + fmt::format("rheometer.shape = \"{}\": no such "
+    throw InputError(p.originPrefix("rheometer.shape") + fmt::format("rheometer.shape = \"{}\": no such "
                                                             "shape in the DEM", shapeName));
   const double phi = p.getReal("rheometer.volume_fraction");
   SeedingRequest q;
@@ -172,19 +167,19 @@ SeedingResult placeByCompression(dem::DemCase& demCase, const ParameterSet& p,
   q.seed = static_cast<std::uint64_t>(p.getInt("rheometer.seed"));
   q.maxTries = p.getInt("rheometer.max_tries");
   if (q.count < 1)
-    throw InputError(at(p, "rheometer.volume_fraction") + fmt::format(
+    throw InputError(p.originPrefix("rheometer.volume_fraction") + fmt::format(
         "rheometer.volume_fraction = {} of the gap ({:.4g} m^3) is less than one body of "
         "[shape.{}] ({:.4g} m^3)", phi, setup.volume(), shapeName, shape->volume));
   SeedingResult r;
   try {
     r = seedByCompression(*shape, q);
   } catch (const InputError& e) {
-    throw InputError(at(p, "rheometer.volume_fraction") + e.what());
+    throw InputError(p.originPrefix("rheometer.volume_fraction") + e.what());
   }
   std::vector<std::pair<dem::Vec3, dem::Quat>> poses;
   for (const BodyPose& b : r.poses) poses.emplace_back(b.position, b.orientation);
   demCase.addBodies(shapeName, p.getString("rheometer.material"), poses, "rheometer",
-                    at(p, "rheometer.volume_fraction"));
+                    p.originPrefix("rheometer.volume_fraction"));
   return r;
 }
 
