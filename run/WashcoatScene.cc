@@ -453,15 +453,17 @@ void WashcoatScene::writeScene(const std::string& dir) const {
   writeSceneVdb(dir + "/washcoat_scene.vdb", frame);
 }
 
-void WashcoatScene::finish(const std::string& dir) {
+WashcoatScene::DepositTally WashcoatScene::writeDeposit(const std::string& dir) const {
   const std::vector<dem::RigidBody>& bodies = dem_->bodies();
-  const double thickness = zOut_ - zIn_, dMax = s_.classes.back().diameter;
-  // deposit.csv: every deposited particle; profile.csv: the deposit per depth bin (row 0: on the
-  // wall, above its inlet face).
+  const double thickness = zOut_ - zIn_;
+  // deposit.csv: every deposited particle, and the deposit per depth bin for profile.csv.
   std::ostringstream deposit;
   deposit << "serial,x_m,y_m,z_m,diameter_m,depth_m,location,deposit_time_s,inject_time_s\n";
-  std::vector<double> binVolume(s_.bins + 1, 0.0);
-  Tally deposited, suspended, inWall;
+  DepositTally t;
+  t.binVolume.assign(s_.bins + 1, 0.0);
+  Tally& deposited = t.deposited;
+  Tally& suspended = t.suspended;
+  Tally& inWall = t.inWall;
   for (size_t i = 1; i < particles_.size() && i < bodies.size(); ++i) {
     const Particle& q = particles_[i];
     if (!q.deposited) {
@@ -474,12 +476,17 @@ void WashcoatScene::finish(const std::string& dir) {
     const bool in = depth >= 0;
     if (in) inWall.add(q.volume);
     const int bin = in ? 1 + std::min(s_.bins - 1, int(depth / thickness * s_.bins)) : 0;
-    binVolume[bin] += toVolume(q.volume);
+    t.binVolume[bin] += toVolume(q.volume);
     deposit << fmt::format("{},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", q.serial,
                            x.x(), x.y(), x.z(), s_.classes[q.sizeClass].diameter, depth,
                            in ? "in_wall" : "on_wall", q.depositTime, q.injectTime);
   }
   writeFileAtomic(dir + "/deposit.csv", deposit.str());
+  return t;
+}
+
+void WashcoatScene::writeParticles(const std::string& dir) const {
+  const std::vector<dem::RigidBody>& bodies = dem_->bodies();
   // particles.csv: every particle in the box at the end (deposited or suspended), for images.
   std::ostringstream all;
   all << "serial,x_m,y_m,z_m,diameter_m,speed_m_s,wall_gap_m,deposited\n";
@@ -491,8 +498,12 @@ void WashcoatScene::finish(const std::string& dir) {
                        wallGap(x, 0.5 * d), particles_[i].deposited ? 1 : 0);
   }
   writeFileAtomic(dir + "/particles.csv", all.str());
-  writeSlices(dir);
-  writeScene(dir);
+}
+
+void WashcoatScene::writeProfile(const std::string& dir, const std::vector<double>& binVolume) const {
+  // profile.csv: the deposit per depth bin (row 0: on the wall, the layer of 2 d90 above its
+  // inlet face).
+  const double thickness = zOut_ - zIn_, dMax = s_.classes.back().diameter;
   const double area = s_.box[0] * s_.box[1], binDepth = thickness / s_.bins;
   std::ostringstream profile;
   profile << "depth_lo_m,depth_hi_m,deposit_volume_m3,deposit_fraction,pore_fraction,"
@@ -507,14 +518,30 @@ void WashcoatScene::finish(const std::string& dir) {
   }
   writeFileAtomic(dir + "/profile.csv", profile.str());
 
+}
+
+void WashcoatScene::finish(const std::string& dir) {
+  const DepositTally t = writeDeposit(dir);
+  writeParticles(dir);
+  writeSlices(dir);
+  writeScene(dir);
+  writeProfile(dir, t.binVolume);
+  writeReport(dir, t);
+}
+
+void WashcoatScene::writeReport(const std::string& dir, const DepositTally& t) const {
+  const Tally& deposited = t.deposited;
+  const Tally& suspended = t.suspended;
+  const Tally& inWall = t.inWall;
+  const double thickness = zOut_ - zIn_;
   const bool exact = std::all_of(balanceExact_.begin(), balanceExact_.end(),
                                  [](char e) { return e != 0; });
   double porosity = 0;
   for (double f : poreFraction_) porosity += f / s_.bins;
   const double mu = s_.viscosity, U = s_.superficialVelocity;
   auto permeability = [&](double dp) { return dp > 0 ? mu * U * thickness / dp : 0.0; };
-  auto tally = [](const Tally& t) {
-    return nlohmann::json{{"count", t.count}, {"volume_m3", toVolume(t.volume)}};
+  auto tally = [](const Tally& x) {
+    return nlohmann::json{{"count", x.count}, {"volume_m3", toVolume(x.volume)}};
   };
   nlohmann::json j;
   j["wall"] = {{"file", s_.wallFile},

@@ -59,7 +59,7 @@ class WashcoatScene {
   void start(FluidSolver& fluid, dem::DemSystem& dem);
   /// Every washcoat.injection_every steps: deposit check, outlet removal, injection, a row.
   void afterStep(FluidSolver& fluid, dem::DemCase& dc, coupling::CoupledSystem& coupled);
-  /// washcoat.json, deposit.csv, profile.csv (atomic).
+  /// washcoat.json, deposit.csv, particles.csv, profile.csv, the slices and the scene (atomic).
   void finish(const std::string& dir);
 
  private:
@@ -78,6 +78,19 @@ class WashcoatScene {
   Vec3 meanVelocity(const FluidSolver& fluid, const Vec3& x, double r) const;
   void writeRow(const FluidSolver& fluid, const dem::DemSystem& dem);
   double pressureDrop(const FluidSolver& fluid) const;
+  /// The deposit's tallies and its volume per depth bin (row 0: on the wall).
+  struct DepositTally {
+    Tally deposited, suspended, inWall;
+    std::vector<double> binVolume;
+  };
+  /// deposit.csv; returns the tallies.
+  DepositTally writeDeposit(const std::string& dir) const;
+  /// particles.csv: every particle in the box.
+  void writeParticles(const std::string& dir) const;
+  /// profile.csv.
+  void writeProfile(const std::string& dir, const std::vector<double>& binVolume) const;
+  /// washcoat.json and the closing log line; SimulationError if the balance ever broke.
+  void writeReport(const std::string& dir, const DepositTally& t) const;
   /// slice_along_flow.png, slice_across_flow.png.
   void writeSlices(const std::string& dir) const;
   /// washcoat_scene.vdb: the wall, the deposit as a level set and as points.
