@@ -167,17 +167,30 @@ double vdwSphereEnergyHamaker(double A, double a1, double a2, double h) {
   return -(A / 6) * (2 * a1 * a2 / rs + 2 * a1 * a2 / rd + std::log(rs / rd));
 }
 
+namespace {
+/// van der Waals between curved surfaces of effective radius ae: Derjaguin, and Gregory's
+/// retarded form (force N, energy J); the sphere pairs and the sphere-surface forms share them.
+double vdwDerjaguinForce(double A, double ae, double h) { return -A * ae / (6 * h * h); }
+double vdwDerjaguinEnergy(double A, double ae, double h) { return -A * ae / (6 * h); }
+double vdwRetardedForce(double A, double ae, double h, double lambda) {
+  return vdwDerjaguinForce(A, ae, h) * lambda / (lambda + kGregoryB * h);
+}
+double vdwRetardedEnergy(double A, double ae, double h, double lambda) {
+  const double u = kGregoryB * h / lambda;
+  return vdwDerjaguinEnergy(A, ae, h) * (1 - u * std::log1p(1 / u));
+}
+}  // namespace
+
 double vdwSphereForceDerjaguin(double A, double a1, double a2, double h) {
-  return -A * effectiveRadius(a1, a2) / (6 * h * h);
+  return vdwDerjaguinForce(A, effectiveRadius(a1, a2), h);
 }
 
 double vdwSphereForceRetarded(double A, double a1, double a2, double h, double lambda) {
-  return vdwSphereForceDerjaguin(A, a1, a2, h) * lambda / (lambda + kGregoryB * h);
+  return vdwRetardedForce(A, effectiveRadius(a1, a2), h, lambda);
 }
 
 double vdwSphereEnergyRetarded(double A, double a1, double a2, double h, double lambda) {
-  const double u = kGregoryB * h / lambda;
-  return -A * effectiveRadius(a1, a2) / (6 * h) * (1 - u * std::log1p(1 / u));
+  return vdwRetardedEnergy(A, effectiveRadius(a1, a2), h, lambda);
 }
 
 namespace {
@@ -208,9 +221,9 @@ double vdwSurfaceForce(const ColloidLaw& l, double a, double H, double h) {
   switch (l.vanDerWaals) {
     case VanDerWaalsModel::HamakerExact:
       if (std::abs(a * H) <= kFlatCurvature) return vdwSpherePlateForceHamaker(l.hamaker, a, h);
-      return -l.hamaker * ae / (6 * h * h);
-    case VanDerWaalsModel::Derjaguin: return -l.hamaker * ae / (6 * h * h);
-    default: return -l.hamaker * ae / (6 * h * h) * l.lambda / (l.lambda + kGregoryB * h);
+      return vdwDerjaguinForce(l.hamaker, ae, h);
+    case VanDerWaalsModel::Derjaguin: return vdwDerjaguinForce(l.hamaker, ae, h);
+    default: return vdwRetardedForce(l.hamaker, ae, h, l.lambda);
   }
 }
 
@@ -220,12 +233,9 @@ double vdwSurfaceEnergy(const ColloidLaw& l, double a, double H, double h) {
   switch (l.vanDerWaals) {
     case VanDerWaalsModel::HamakerExact:
       if (std::abs(a * H) <= kFlatCurvature) return vdwSpherePlateEnergyHamaker(l.hamaker, a, h);
-      return -l.hamaker * ae / (6 * h);
-    case VanDerWaalsModel::Derjaguin: return -l.hamaker * ae / (6 * h);
-    default: {
-      const double u = kGregoryB * h / l.lambda;
-      return -l.hamaker * ae / (6 * h) * (1 - u * std::log1p(1 / u));
-    }
+      return vdwDerjaguinEnergy(l.hamaker, ae, h);
+    case VanDerWaalsModel::Derjaguin: return vdwDerjaguinEnergy(l.hamaker, ae, h);
+    default: return vdwRetardedEnergy(l.hamaker, ae, h, l.lambda);
   }
 }
 }  // namespace

@@ -486,17 +486,22 @@ DemCase::DemCase(const ParameterSet& params, const std::string& caseDir,
 
 DemCase::~DemCase() = default;
 
+namespace {
+/// The index of table [group.n] among `names`; InputError listing them if there is none.
+int tableIndex(const std::vector<std::string>& names, const std::string& n, const char* group) {
+  const auto it = std::find(names.begin(), names.end(), n);
+  if (it == names.end())
+    throw InputError(fmt::format("{}: no table [{}.{}] in the case (its [{}.NAME] tables: {})",
+                                 group, group, n, group, listOf(names)));
+  return static_cast<int>(it - names.begin());
+}
+}  // namespace
+
 void DemCase::addBodies(const std::string& shape, const std::string& material,
                         const std::vector<std::pair<Vec3, Quat>>& poses, const std::string& name,
                         const std::string& where) {
-  auto index = [](const std::vector<std::string>& names, const std::string& n, const char* group) {
-    const auto it = std::find(names.begin(), names.end(), n);
-    if (it == names.end())
-      throw InputError(fmt::format("{}: no table [{}.{}] in the case (its [{}.NAME] tables: {})",
-                                   group, group, n, group, listOf(names)));
-    return static_cast<int>(it - names.begin());
-  };
-  const int s = index(shapeNames_, shape, "shape"), m = index(materialNames_, material, "material");
+  const int s = tableIndex(shapeNames_, shape, "shape");
+  const int m = tableIndex(materialNames_, material, "material");
   for (std::size_t i = 0; i < poses.size(); ++i) {
     system_->addBody(s, m, poses[i].first, poses[i].second, BodyKind::Free);
     info_.push_back({fmt::format("{}[{}]", name, i), shape, material, where});
@@ -514,15 +519,8 @@ int DemCase::addShape(const std::string& name, ContactShape shape) {
 
 int DemCase::addBody(const std::string& shape, const std::string& material, const Vec3& position,
                      const Quat& orientation, BodyKind kind, const std::string& name) {
-  const auto find = [](const std::vector<std::string>& names, const std::string& n,
-                       const char* group) {
-    const auto it = std::find(names.begin(), names.end(), n);
-    if (it == names.end())
-      throw InputError(fmt::format("{}: no [{}.{}] (known: {})", group, group, n, listOf(names)));
-    return static_cast<int>(it - names.begin());
-  };
-  const int i = system_->addBody(find(shapeNames_, shape, "shape"),
-                                 find(materialNames_, material, "material"), position,
+  const int i = system_->addBody(tableIndex(shapeNames_, shape, "shape"),
+                                 tableIndex(materialNames_, material, "material"), position,
                                  orientation, kind);
   info_.push_back({name, shape, material, ""});
   updateTimeStep();
@@ -530,11 +528,7 @@ int DemCase::addBody(const std::string& shape, const std::string& material, cons
 }
 
 int DemCase::materialIndex(const std::string& name) const {
-  const auto it = std::find(materialNames_.begin(), materialNames_.end(), name);
-  if (it == materialNames_.end())
-    throw InputError(fmt::format("material: no [material.{}] in the case (its [material.NAME] "
-                                 "tables: {})", name, listOf(materialNames_)));
-  return static_cast<int>(it - materialNames_.begin());
+  return tableIndex(materialNames_, name, "material");
 }
 
 std::vector<int> DemCase::removeBodies(const std::vector<char>& remove) {
