@@ -117,24 +117,24 @@ void WashcoatScene::start(FluidSolver& fluid, dem::DemSystem& dem) {
         "washcoat.wall_offset: the wall's outlet face at z = {:.4g} m is within 2 particle "
         "diameters of the outlet (z = {:.4g} m); lengthen domain.size along z",
         zOut_, s_.box[2]));
-  // The pore fraction per depth bin, from the wall's distance at the fluid cells' centres.
+  // The wall's pores at the fluid cells' centres: the pore fraction per depth bin (layers whose
+  // centre lies inside the wall) and the through-path check.
+  const PoreMask mask = wallPoreMask();
   poreFraction_.assign(s_.bins, 0.0);
   std::vector<long long> samples(s_.bins, 0);
-  const int nx = int(std::lround(s_.box[0] / h)), ny = int(std::lround(s_.box[1] / h));
   const double thickness = zOut_ - zIn_;
-  for (int k = 0;; ++k) {
+  for (int k = 0; k < mask.dims[2]; ++k) {
     const double z = zIn_ + (k + 0.5) * h;
     if (z >= zOut_) break;
     const int bin = std::min(s_.bins - 1, int((z - zIn_) / thickness * s_.bins));
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const Vec3 x((i + 0.5) * h, (j + 0.5) * h, z);
-        poreFraction_[bin] += wallSampler_->distance(x - wallCentre_) > 0 ? 1 : 0;
+    for (int j = 0; j < mask.dims[1]; ++j)
+      for (int i = 0; i < mask.dims[0]; ++i) {
+        poreFraction_[bin] += mask.pore[mask.index(i, j, k)];
         ++samples[bin];
       }
   }
   for (int b = 0; b < s_.bins; ++b) poreFraction_[b] /= std::max(1LL, samples[b]);
-  checkThroughPath();
+  checkThroughPath(mask);
   lastInjection_ = s_.injectionStart;
   dpLast_ = pressureDrop(fluid);
   logger().info("washcoat: wall from {} ({} voxels of {:.4g} m), faces at z = {:.4g} and "
@@ -146,11 +146,9 @@ void WashcoatScene::start(FluidSolver& fluid, dem::DemSystem& dem) {
                 s_.classes.size(), s_.solidsFraction, s_.stick ? "stick" : "contact");
 }
 
-void WashcoatScene::checkThroughPath() {
-  // The wall's pore space between its faces at the fluid cells (centres' distance > 0): it must
-  // connect them for the carrier (else exit 2); the percolation diameter is the largest sphere
-  // that crosses (geometry/PoreSize.h; the box's sides count as pore there, so it is an upper
-  // bound next to side walls).
+PoreMask WashcoatScene::wallPoreMask() const {
+  // 1 where the wall's distance at a fluid cell's centre is positive, over the box across and
+  // the layers from the wall's inlet face to past its outlet face.
   const double h = s_.h;
   PoreMask mask;
   mask.dims = {int(std::lround(s_.box[0] / h)), int(std::lround(s_.box[1] / h)),
@@ -163,6 +161,14 @@ void WashcoatScene::checkThroughPath() {
         const Vec3 x((i + 0.5) * h, (j + 0.5) * h, zIn_ + (k + 0.5) * h);
         mask.pore[mask.index(i, j, k)] = wallSampler_->distance(x - wallCentre_) > 0;
       }
+  return mask;
+}
+
+void WashcoatScene::checkThroughPath(const PoreMask& mask) {
+  // The wall's pore space must connect its faces for the carrier (else exit 2); the
+  // percolation diameter is the largest sphere that crosses (geometry/PoreSize.h; the box's
+  // sides count as pore there, so it is an upper bound next to side walls).
+  const double h = s_.h;
   const std::int32_t r2 = percolationSquaredRadius(mask, squaredDistanceToSolid(mask))[2];
   if (r2 < 0)
     throw InputError(fmt::format(

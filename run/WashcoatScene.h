@@ -12,6 +12,7 @@
 #include "engine/Output.h"
 #include "engine/Parameters.h"
 #include "geometry/LevelSet.h"
+#include "geometry/PoreSize.h"
 #include "solvers/washcoat/Slurry.h"
 
 namespace hfdib {
@@ -96,8 +97,10 @@ class WashcoatScene {
   /// washcoat_scene.vdb: the wall, the deposit as a level set and as points.
   void writeScene(const std::string& dir) const;
   double wallGap(const Vec3& x, double radius) const;
-  /// InputError when the wall's pores do not connect its faces; sets percolationDiameter_.
-  void checkThroughPath();
+  /// The wall's pores at the fluid cells' centres between its faces.
+  PoreMask wallPoreMask() const;
+  /// InputError when the mask's pores do not connect the wall's faces; sets percolationDiameter_.
+  void checkThroughPath(const PoreMask& mask);
 
   WashcoatSetup s_;
   std::string dir_;
