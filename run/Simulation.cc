@@ -44,7 +44,9 @@ ParameterSet makeParameterSet() {
 
 RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
   // The one dispatch table: (case.solver, adaptive grid) -> run kind.
-  // The second member is the kind its checkpoints carry (run::Stepper::kind).
+  // The second member is the kind its checkpoints carry (run::Stepper::kind), which a restart
+  // must find in the checkpoint; empty: the kind cannot restart yet and refuses it itself
+  // (washcoat: its particles are not in checkpoints).
   using Run = std::function<RunSummary(const ParameterSet&, const RunOptions&)>;
   static const std::map<std::pair<std::string, bool>, std::pair<Run, std::string>> kinds = {
       {{"fluid", false}, {runFluidCase, "fluid"}},
@@ -56,7 +58,7 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
       {{"coupled", true}, {runAdaptiveCoupledCase, "adaptive_coupled"}},
       {{"dem", false}, {runDemCase, "dem"}},
       {{"rheology", false}, {rheology::runRheometerCase, "rheology"}},
-      {{"washcoat", false}, {washcoat::runWashcoatCase, "washcoat"}},
+      {{"washcoat", false}, {washcoat::runWashcoatCase, ""}},
   };
   const std::string kind = params.getString("case.solver");
   const bool adaptive = adaptiveRequested(params);
@@ -66,8 +68,7 @@ RunSummary runCase(const ParameterSet& params, const RunOptions& options) {
         "refinement.levels = {} with case.solver = \"{}\": the adaptive grid runs fluid and "
         "coupled cases (docs/ADAPTIVE.md)",
         params.getInt("refinement.levels"), kind));
-  // Washcoat runs refuse a restart themselves (their particles are not in checkpoints yet).
-  if (options.restartPath.empty() || options.dryRun || kind == "washcoat")
+  if (options.restartPath.empty() || options.dryRun || it->second.second.empty())
     return it->second.first(params, options);
   // The checkpoint is found and checked before anything is built or written.
   RunOptions resumed = options;
